@@ -1,5 +1,43 @@
-//! placeholder
-use num_dual::DualNum;
-pub fn sq<D: DualNum<Primitive = f64> + Copy>(x: D) -> D { x * x + x.sin() * 2.0 }
-#[test]
-fn t() { let d = sq(num_dual::Dual64::from_re(1.0).derivative()); assert!((d.eps - (2.0 + 2.0*1f64.cos())).abs() < 1e-14); assert_eq!(sq(1.0f64), 1.0 + 2.0*1f64.sin()); let h = sq(num_dual::HyperDual64::from_re(1.0).derivative1().derivative2()); println!("{}", h.eps1eps2);}
+//! Explicit Runge-Kutta integrators with exact sensitivities for the small, smooth ODE systems
+//! of trajectory optimization (3-10 states), used by multiple shooting on every SQP iteration.
+//!
+//! - Methods ([`Method`]): classical RK4 with a fixed number of steps, Dormand-Prince 5(4) with
+//!   error control, and DOP853 for reference solutions.
+//! - The right-hand side ([`OdeSystem::rhs`]) is generic over the scalar ([`Scalar`]: `f64` or a
+//!   num-dual dual number), so one implementation gives values and exact derivatives.
+//! - Sensitivities of an interval's end state with respect to the initial state, the parameters
+//!   and the interval length are computed by replaying the accepted step sequence
+//!   ([`StepSequence`]) on dual numbers: they are the exact derivatives of the computed map
+//!   (internal numerical differentiation), first order ([`StepSequence::first_order`]), the
+//!   Hessian of a weighted sum of end-state components ([`StepSequence::second_order`], for an
+//!   exact Lagrangian Hessian) and directional second derivatives
+//!   ([`StepSequence::directional`]).
+//! - Failures are errors ([`IntegrationError`]) naming the time and state, never panics.
+//!
+//! Time inside an interval is `t = t0 + s * length`, `s` in [0, 1]; step sizes are stored as
+//! fractions of the length, so the derivative with respect to the length is exact.
+
+mod adaptive;
+mod dense_matrix;
+mod error;
+mod integrate;
+mod method;
+mod rk_step;
+mod sensitivity;
+mod step_sequence;
+mod system;
+pub mod tableau;
+mod trajectory;
+
+pub use adaptive::StepStatistics;
+pub use dense_matrix::DenseMatrix;
+pub use error::{IntegrationError, IntegrationErrorKind};
+pub use integrate::{integrate, Integration};
+pub use method::{AdaptiveOptions, Method};
+pub use sensitivity::{
+    first_order_sensitivity, second_order_sensitivity, DirectionalSensitivity,
+    FirstOrderSensitivity, SecondOrderSensitivity,
+};
+pub use step_sequence::StepSequence;
+pub use system::{OdeSystem, RhsError, Scalar};
+pub use trajectory::{sample_trajectory, Trajectory};

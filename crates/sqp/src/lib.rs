@@ -1,0 +1,38 @@
+//! `ascent-sqp`: a sequential quadratic programming (SQP) solver for smooth nonlinear
+//! programs
+//!
+//! ```text
+//! minimize f(x)  subject to  c_L <= c(x) <= c_U,  x_L <= x <= x_U
+//! ```
+//!
+//! Each iteration solves a convex QP with Clarabel (sparse, pattern built once, values
+//! updated in place). Globalization: l1 exact-penalty merit function with an adaptive
+//! penalty, backtracking line search and a second-order correction; inconsistent QPs
+//! switch to an elastic QP. Hessian: the exact Lagrangian Hessian made convex by a
+//! client-supplied [`Convexification`] (default [`BlockEigenClipping`]), or damped BFGS
+//! (dense or block-diagonal). See `docs/sqp.md` for the method, options, statuses,
+//! log columns and the multiplier sign convention.
+//!
+//! Sign convention: the Lagrangian is `L = f + lambda' c + nu' x`, so at a solution
+//! `grad f + J' lambda + nu = 0`; a multiplier is positive when its upper bound is
+//! active and negative when its lower bound is active.
+
+mod bfgs;
+mod convexification;
+mod csc_layout;
+mod kkt;
+mod log;
+mod merit;
+mod options;
+mod problem;
+mod qp;
+mod result;
+mod solver;
+
+pub use convexification::{
+    BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,
+};
+pub use options::{HessianMode, SqpOptions};
+pub use problem::{EvalError, InputError, Nlp, NlpStructure, INFINITE_BOUND};
+pub use result::{EvaluationCounts, IterationRecord, KktErrors, SqpResult, SqpStatus, SqpTimings};
+pub use solver::Sqp;

@@ -1,0 +1,173 @@
+//! Solver options with their defaults.
+
+use crate::problem::InputError;
+
+/// How the QP Hessian is obtained each iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HessianMode {
+    /// The user's exact Lagrangian Hessian, made positive definite by the
+    /// [`Convexification`](crate::Convexification) strategy.
+    Exact,
+    /// Damped (Powell) BFGS on one dense n x n matrix (for small n).
+    Bfgs,
+    /// Damped (Powell) BFGS with one dense matrix per variable block
+    /// ([`NlpStructure::variable_blocks`](crate::NlpStructure::variable_blocks)).
+    BlockBfgs,
+}
+
+/// Options of the SQP solver. All tolerances are dimensionless unless stated; the
+/// constraint tolerance is in the units of the constraints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SqpOptions {
+    /// Hessian mode (default [`HessianMode::Exact`]).
+    pub hessian_mode: HessianMode,
+    /// Tolerance on the max-norm constraint violation (constraint units; default 1e-8).
+    pub primal_tolerance: f64,
+    /// Tolerance on the scaled max-norm of the Lagrangian gradient (default 1e-8).
+    pub stationarity_tolerance: f64,
+    /// Tolerance on the scaled complementarity (default 1e-8).
+    pub complementarity_tolerance: f64,
+    /// Acceptable-level constraint violation (default 1e-6).
+    pub acceptable_primal_tolerance: f64,
+    /// Acceptable-level stationarity (default 1e-6).
+    pub acceptable_stationarity_tolerance: f64,
+    /// Acceptable-level complementarity (default 1e-6).
+    pub acceptable_complementarity_tolerance: f64,
+    /// Consecutive acceptable iterates that end the solve with
+    /// [`SqpStatus::AcceptableLevel`](crate::SqpStatus::AcceptableLevel) (default 15; 0 disables).
+    pub acceptable_iterations: usize,
+    /// Maximum number of SQP iterations (default 200).
+    pub max_iterations: usize,
+    /// Log verbosity: 0 silent, 1 one line per iteration, 2 also line-search and QP details (default 1).
+    pub verbosity: u8,
+    /// Armijo sufficient-decrease constant for the merit function (default 1e-4).
+    pub armijo: f64,
+    /// Backtracking factor applied to the step length (default 0.5).
+    pub backtracking_factor: f64,
+    /// Smallest step length tried before the line search fails (default 1e-10).
+    pub min_step: f64,
+    /// Try a second-order correction when the full step is rejected (default true).
+    pub second_order_correction: bool,
+    /// Initial l1 penalty parameter of the merit function (default 1.0).
+    pub initial_penalty: f64,
+    /// Elastic-mode l1 penalty on the constraint slacks, the least value used when a QP
+    /// is inconsistent (default 1e3).
+    pub elastic_penalty: f64,
+    /// Largest penalty in elastic mode; at this value a step that cannot reduce the
+    /// linearized violation declares the problem locally infeasible (default 1e8).
+    pub elastic_penalty_max: f64,
+    /// Clarabel absolute duality-gap tolerance (default 1e-10).
+    pub qp_tol_gap_abs: f64,
+    /// Clarabel relative duality-gap tolerance (default 1e-10).
+    pub qp_tol_gap_rel: f64,
+    /// Clarabel feasibility tolerance (default 1e-10).
+    pub qp_tol_feas: f64,
+    /// Clarabel iteration limit per QP (default 200).
+    pub qp_max_iterations: u32,
+}
+
+impl Default for SqpOptions {
+    fn default() -> Self {
+        SqpOptions {
+            hessian_mode: HessianMode::Exact,
+            primal_tolerance: 1e-8,
+            stationarity_tolerance: 1e-8,
+            complementarity_tolerance: 1e-8,
+            acceptable_primal_tolerance: 1e-6,
+            acceptable_stationarity_tolerance: 1e-6,
+            acceptable_complementarity_tolerance: 1e-6,
+            acceptable_iterations: 15,
+            max_iterations: 200,
+            verbosity: 1,
+            armijo: 1e-4,
+            backtracking_factor: 0.5,
+            min_step: 1e-10,
+            second_order_correction: true,
+            initial_penalty: 1.0,
+            elastic_penalty: 1e3,
+            elastic_penalty_max: 1e8,
+            qp_tol_gap_abs: 1e-10,
+            qp_tol_gap_rel: 1e-10,
+            qp_tol_feas: 1e-10,
+            qp_max_iterations: 200,
+        }
+    }
+}
+
+impl SqpOptions {
+    /// Checks every option; the error names the field and the allowed range.
+    pub fn validate(&self) -> Result<(), InputError> {
+        let positive = [
+            ("primal_tolerance", self.primal_tolerance),
+            ("stationarity_tolerance", self.stationarity_tolerance),
+            ("complementarity_tolerance", self.complementarity_tolerance),
+            (
+                "acceptable_primal_tolerance",
+                self.acceptable_primal_tolerance,
+            ),
+            (
+                "acceptable_stationarity_tolerance",
+                self.acceptable_stationarity_tolerance,
+            ),
+            (
+                "acceptable_complementarity_tolerance",
+                self.acceptable_complementarity_tolerance,
+            ),
+            ("min_step", self.min_step),
+            ("initial_penalty", self.initial_penalty),
+            ("elastic_penalty", self.elastic_penalty),
+            ("elastic_penalty_max", self.elastic_penalty_max),
+            ("qp_tol_gap_abs", self.qp_tol_gap_abs),
+            ("qp_tol_gap_rel", self.qp_tol_gap_rel),
+            ("qp_tol_feas", self.qp_tol_feas),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(InputError::new(
+                    format!("options.{name}"),
+                    format!("= {v}; it must be a finite positive number"),
+                ));
+            }
+        }
+        let unit = [
+            ("armijo", self.armijo, 0.5),
+            ("backtracking_factor", self.backtracking_factor, 1.0),
+        ];
+        for (name, v, hi) in unit {
+            if !(v > 0.0 && v < hi) {
+                return Err(InputError::new(
+                    format!("options.{name}"),
+                    format!("= {v}; it must lie strictly between 0 and {hi}"),
+                ));
+            }
+        }
+        if self.min_step >= 1.0 {
+            return Err(InputError::new(
+                "options.min_step",
+                format!("= {}; it must be below 1", self.min_step),
+            ));
+        }
+        if self.elastic_penalty_max < self.elastic_penalty {
+            return Err(InputError::new(
+                "options.elastic_penalty_max",
+                format!(
+                    "= {} is below options.elastic_penalty = {}; raise it",
+                    self.elastic_penalty_max, self.elastic_penalty
+                ),
+            ));
+        }
+        if self.qp_max_iterations == 0 {
+            return Err(InputError::new(
+                "options.qp_max_iterations",
+                "= 0; allow at least one Clarabel iteration (default 200)",
+            ));
+        }
+        if self.verbosity > 2 {
+            return Err(InputError::new(
+                "options.verbosity",
+                format!("= {}; use 0, 1 or 2", self.verbosity),
+            ));
+        }
+        Ok(())
+    }
+}

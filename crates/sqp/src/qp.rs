@@ -1,0 +1,445 @@
+//! The QP subproblem and its Clarabel solvers (plain and elastic).
+//!
+//! In the step d the QP is
+//!
+//! ```text
+//! minimize 1/2 d'Bd + g'd
+//! subject to c_L <= c0 + J d <= c_U,   x_L - x <= d <= x_U - x
+//! ```
+//!
+//! with c0 = c(x) (or c(x+d) - J d for a second-order correction). The elastic QP adds
+//! slacks p, q >= 0 (two per constraint) with c_L <= c0 + J d + p - q <= c_U and the cost
+//! rho * sum(p + q); it is always feasible. Both use a CSC pattern built once: only
+//! values change between iterations (Clarabel data updates, presolve off).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+use crate::csc_layout::CscLayout;
+use crate::problem::{is_finite_bound, NlpStructure};
+
+/// Where a stored value of A comes from.
+#[derive(Debug, Clone, Copy)]
+enum Term {
+    /// sign * (k-th Jacobian pattern value).
+    Jacobian { k: usize, sign: f64 },
+    /// A constant.
+    Constant(f64),
+}
+
+/// A sparse matrix with a fixed layout whose values are assembled from terms.
+#[derive(Debug, Clone)]
+struct AssembledMatrix {
+    layout: CscLayout,
+    terms: Vec<(usize, Term)>,
+    values: Vec<f64>,
+}
+
+impl AssembledMatrix {
+    fn new(rows: usize, cols: usize, entries: &[(usize, usize, Term)]) -> Self {
+        let rc: Vec<(usize, usize)> = entries.iter().map(|&(r, c, _)| (r, c)).collect();
+        let (layout, pos) = CscLayout::from_entries(rows, cols, &rc);
+        let terms = entries
+            .iter()
+            .zip(pos)
+            .map(|(&(_, _, t), p)| (p, t))
+            .collect();
+        let values = vec![0.0; layout.nnz()];
+        let mut m = AssembledMatrix {
+            layout,
+            terms,
+            values,
+        };
+        m.assemble(&[]);
+        m
+    }
+
+    fn assemble(&mut self, jacobian: &[f64]) {
+        self.values.fill(0.0);
+        for &(p, t) in &self.terms {
+            match t {
+                Term::Jacobian { k, sign } => {
+                    if let Some(v) = jacobian.get(k) {
+                        self.values[p] += sign * v;
+                    }
+                }
+                Term::Constant(v) => self.values[p] += v,
+            }
+        }
+    }
+
+    fn csc(&self) -> CscMatrix<f64> {
+        CscMatrix::new(
+            self.layout.rows,
+            self.layout.cols,
+            self.layout.colptr.clone(),
+            self.layout.rowval.clone(),
+            self.values.clone(),
+        )
+    }
+}
+
+/// Which QP to solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum QpKind {
+    /// The plain QP (may be inconsistent).
+    Plain,
+    /// The elastic QP with this l1 penalty on the slacks.
+    Elastic(f64),
+}
+
+/// Outcome of one QP solve.
+#[derive(Debug, Clone)]
+pub(crate) enum QpOutcome {
+    /// Solved (possibly to reduced accuracy).
+    Solved(QpSolution),
+    /// Clarabel certified primal infeasibility: the linearization is inconsistent.
+    Infeasible,
+    /// Clarabel failed; the text says how.
+    Failed(String),
+}
+
+/// Primal and dual solution of a QP in the crate's sign convention.
+#[derive(Debug, Clone)]
+pub(crate) struct QpSolution {
+    /// Step d (length n).
+    pub step: Vec<f64>,
+    /// Constraint multipliers (length m): B d + g + J'lambda + nu = 0.
+    pub multipliers: Vec<f64>,
+    /// Bound multipliers nu (length n).
+    pub bound_multipliers: Vec<f64>,
+    /// Sum of the elastic slacks (0 for the plain QP).
+    pub elastic_slack: f64,
+    /// Clarabel iterations.
+    pub iterations: u32,
+    /// True if Clarabel reported AlmostSolved.
+    pub reduced_accuracy: bool,
+}
+
+/// The QP subproblem: layouts, value buffers and the two Clarabel solvers.
+pub(crate) struct QpSubproblem {
+    n: usize,
+    m: usize,
+    /// Hessian layout (n x n, upper triangle).
+    pub hessian_layout: CscLayout,
+    /// Hessian values in `hessian_layout` order.
+    pub hessian_values: Vec<f64>,
+    a_plain: AssembledMatrix,
+    a_elastic: AssembledMatrix,
+    equality_rows: Vec<usize>,
+    upper_rows: Vec<usize>,
+    lower_rows: Vec<usize>,
+    bound_upper_rows: Vec<usize>,
+    bound_lower_rows: Vec<usize>,
+    b_plain: Vec<f64>,
+    b_elastic: Vec<f64>,
+    q_plain: Vec<f64>,
+    q_elastic: Vec<f64>,
+    p_elastic_values: Vec<f64>,
+    settings: DefaultSettings<f64>,
+    plain: Option<DefaultSolver<f64>>,
+    elastic: Option<DefaultSolver<f64>>,
+}
+
+impl QpSubproblem {
+    /// Builds the layouts for `structure` with the Hessian pattern `hessian_entries`
+    /// (upper triangle; the diagonal is added).
+    pub fn new(
+        structure: &NlpStructure,
+        hessian_entries: &[(usize, usize)],
+        settings: DefaultSettings<f64>,
+    ) -> Self {
+        let n = structure.variables;
+        let m = structure.constraints();
+        let mut entries: Vec<(usize, usize)> = hessian_entries.to_vec();
+        entries.extend((0..n).map(|j| (j, j)));
+        let (hessian_layout, _) = CscLayout::from_entries(n, n, &entries);
+        let hessian_values = vec![0.0; hessian_layout.nnz()];
+        let p_elastic_values = hessian_values.clone();
+
+        let (cl, cu) = (&structure.constraint_lower, &structure.constraint_upper);
+        let mut equality_rows = Vec::new();
+        let mut upper_rows = Vec::new();
+        let mut lower_rows = Vec::new();
+        for i in 0..m {
+            if cl[i] == cu[i] {
+                equality_rows.push(i);
+            } else {
+                if is_finite_bound(cu[i]) {
+                    upper_rows.push(i);
+                }
+                if is_finite_bound(cl[i]) {
+                    lower_rows.push(i);
+                }
+            }
+        }
+        let bound_upper_rows: Vec<usize> = (0..n)
+            .filter(|&j| is_finite_bound(structure.variable_upper[j]))
+            .collect();
+        let bound_lower_rows: Vec<usize> = (0..n)
+            .filter(|&j| is_finite_bound(structure.variable_lower[j]))
+            .collect();
+        // row index of each constraint's rows (usize::MAX when absent)
+        let ne = equality_rows.len();
+        let mut eq_row = vec![usize::MAX; m];
+        let mut up_row = vec![usize::MAX; m];
+        let mut lo_row = vec![usize::MAX; m];
+        for (r, &i) in equality_rows.iter().enumerate() {
+            eq_row[i] = r;
+        }
+        for (r, &i) in upper_rows.iter().enumerate() {
+            up_row[i] = ne + r;
+        }
+        let nu = upper_rows.len();
+        for (r, &i) in lower_rows.iter().enumerate() {
+            lo_row[i] = ne + nu + r;
+        }
+        let nl = lower_rows.len();
+        let bu0 = ne + nu + nl;
+        let bl0 = bu0 + bound_upper_rows.len();
+        let rows = bl0 + bound_lower_rows.len();
+
+        let mut terms: Vec<(usize, usize, Term)> = Vec::new();
+        for (k, &(i, j)) in structure.jacobian_pattern.iter().enumerate() {
+            if eq_row[i] != usize::MAX {
+                terms.push((eq_row[i], j, Term::Jacobian { k, sign: 1.0 }));
+            }
+            if up_row[i] != usize::MAX {
+                terms.push((up_row[i], j, Term::Jacobian { k, sign: 1.0 }));
+            }
+            if lo_row[i] != usize::MAX {
+                terms.push((lo_row[i], j, Term::Jacobian { k, sign: -1.0 }));
+            }
+        }
+        for (r, &j) in bound_upper_rows.iter().enumerate() {
+            terms.push((bu0 + r, j, Term::Constant(1.0)));
+        }
+        for (r, &j) in bound_lower_rows.iter().enumerate() {
+            terms.push((bl0 + r, j, Term::Constant(-1.0)));
+        }
+        let a_plain = AssembledMatrix::new(rows, n, &terms);
+        // elastic: slack columns n + i (p_i) and n + m + i (q_i), rows `rows + ...`
+        for i in 0..m {
+            let (p, q) = (n + i, n + m + i);
+            if eq_row[i] != usize::MAX {
+                terms.push((eq_row[i], p, Term::Constant(1.0)));
+                terms.push((eq_row[i], q, Term::Constant(-1.0)));
+            }
+            if up_row[i] != usize::MAX {
+                terms.push((up_row[i], p, Term::Constant(1.0)));
+                terms.push((up_row[i], q, Term::Constant(-1.0)));
+            }
+            if lo_row[i] != usize::MAX {
+                terms.push((lo_row[i], p, Term::Constant(-1.0)));
+                terms.push((lo_row[i], q, Term::Constant(1.0)));
+            }
+            terms.push((rows + i, p, Term::Constant(-1.0)));
+            terms.push((rows + m + i, q, Term::Constant(-1.0)));
+        }
+        let a_elastic = AssembledMatrix::new(rows + 2 * m, n + 2 * m, &terms);
+        QpSubproblem {
+            n,
+            m,
+            hessian_layout,
+            hessian_values,
+            a_plain,
+            a_elastic,
+            equality_rows,
+            upper_rows,
+            lower_rows,
+            bound_upper_rows,
+            bound_lower_rows,
+            b_plain: vec![0.0; rows],
+            b_elastic: vec![0.0; rows + 2 * m],
+            q_plain: vec![0.0; n],
+            q_elastic: vec![0.0; n + 2 * m],
+            p_elastic_values,
+            settings,
+            plain: None,
+            elastic: None,
+        }
+    }
+
+    /// Number of constraint rows of the plain QP (constraints and finite bounds).
+    pub fn rows(&self) -> usize {
+        self.b_plain.len()
+    }
+
+    /// Sets the Jacobian values (user pattern order) into A.
+    pub fn set_jacobian(&mut self, jacobian: &[f64]) {
+        self.a_plain.assemble(jacobian);
+        self.a_elastic.assemble(jacobian);
+    }
+
+    /// Sets the gradient and the right-hand sides from the linearization constant c0,
+    /// the iterate x and the bounds.
+    pub fn set_linearization(
+        &mut self,
+        structure: &NlpStructure,
+        gradient: &[f64],
+        c0: &[f64],
+        x: &[f64],
+    ) {
+        self.q_plain.copy_from_slice(gradient);
+        let (cl, cu) = (&structure.constraint_lower, &structure.constraint_upper);
+        let mut r = 0;
+        for &i in &self.equality_rows {
+            self.b_plain[r] = cl[i] - c0[i];
+            r += 1;
+        }
+        for &i in &self.upper_rows {
+            self.b_plain[r] = cu[i] - c0[i];
+            r += 1;
+        }
+        for &i in &self.lower_rows {
+            self.b_plain[r] = c0[i] - cl[i];
+            r += 1;
+        }
+        for &j in &self.bound_upper_rows {
+            self.b_plain[r] = structure.variable_upper[j] - x[j];
+            r += 1;
+        }
+        for &j in &self.bound_lower_rows {
+            self.b_plain[r] = x[j] - structure.variable_lower[j];
+            r += 1;
+        }
+        self.b_elastic[..r].copy_from_slice(&self.b_plain);
+        // slack rows -p <= 0, -q <= 0 keep b = 0
+    }
+
+    fn cones(&self, kind: QpKind) -> Vec<SupportedConeT<f64>> {
+        let ne = self.equality_rows.len();
+        let mut nonneg = self.rows() - ne;
+        if let QpKind::Elastic(_) = kind {
+            nonneg += 2 * self.m;
+        }
+        let mut cones = Vec::new();
+        if ne > 0 {
+            cones.push(SupportedConeT::ZeroConeT(ne));
+        }
+        if nonneg > 0 {
+            cones.push(SupportedConeT::NonnegativeConeT(nonneg));
+        }
+        cones
+    }
+
+    /// Solves the plain or elastic QP with the current values.
+    pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
+        let n = self.n;
+        let m = self.m;
+        // the elastic QP is solved divided by rho (cost (1/2 d'Bd + g'd)/rho + sum(p + q)),
+        // which keeps it well scaled for large penalties; its duals are scaled back below
+        let scale = match kind {
+            QpKind::Plain => 1.0,
+            QpKind::Elastic(rho) => {
+                for (qe, g) in self.q_elastic[..n].iter_mut().zip(&self.q_plain) {
+                    *qe = g / rho;
+                }
+                self.q_elastic[n..].fill(1.0);
+                for (pe, p) in self.p_elastic_values.iter_mut().zip(&self.hessian_values) {
+                    *pe = p / rho;
+                }
+                rho
+            }
+        };
+        let p_values = match kind {
+            QpKind::Plain => &self.hessian_values,
+            QpKind::Elastic(_) => &self.p_elastic_values,
+        };
+        let cones = self.cones(kind);
+        let (a, b, q, slot) = match kind {
+            QpKind::Plain => (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain),
+            QpKind::Elastic(_) => (
+                &self.a_elastic,
+                &self.b_elastic,
+                &self.q_elastic,
+                &mut self.elastic,
+            ),
+        };
+        let p_layout = match kind {
+            QpKind::Plain => self.hessian_layout.clone(),
+            QpKind::Elastic(_) => self.hessian_layout.with_empty_columns(2 * m),
+        };
+        match slot {
+            Some(solver) => {
+                let updated = solver
+                    .update_P(p_values)
+                    .and_then(|_| solver.update_A(&a.values))
+                    .and_then(|_| solver.update_q(q))
+                    .and_then(|_| solver.update_b(b));
+                if let Err(e) = updated {
+                    return QpOutcome::Failed(format!("Clarabel data update failed: {e}"));
+                }
+            }
+            None => {
+                let p = CscMatrix::new(
+                    p_layout.rows,
+                    p_layout.cols,
+                    p_layout.colptr,
+                    p_layout.rowval,
+                    p_values.clone(),
+                );
+                match DefaultSolver::new(&p, q, &a.csc(), b, &cones, self.settings.clone()) {
+                    Ok(s) => *slot = Some(s),
+                    Err(e) => return QpOutcome::Failed(format!("Clarabel set-up failed: {e}")),
+                }
+            }
+        }
+        let solver = slot.as_mut().expect("solver was just created");
+        solver.solve();
+        let status = solver.solution.status;
+        let reduced_accuracy = match status {
+            SolverStatus::Solved => false,
+            SolverStatus::AlmostSolved => true,
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return QpOutcome::Infeasible
+            }
+            other => {
+                return QpOutcome::Failed(format!(
+                    "Clarabel returned {other:?} after {} iterations",
+                    solver.solution.iterations
+                ))
+            }
+        };
+        let x = &solver.solution.x;
+        let z: Vec<f64> = solver.solution.z.iter().map(|v| v * scale).collect();
+        if x.iter().chain(z.iter()).any(|v| !v.is_finite()) {
+            return QpOutcome::Failed("Clarabel returned a non-finite solution".into());
+        }
+        let mut multipliers = vec![0.0; m];
+        let mut bound_multipliers = vec![0.0; n];
+        let mut r = 0;
+        for &i in &self.equality_rows {
+            multipliers[i] = z[r];
+            r += 1;
+        }
+        for &i in &self.upper_rows {
+            multipliers[i] += z[r];
+            r += 1;
+        }
+        for &i in &self.lower_rows {
+            multipliers[i] -= z[r];
+            r += 1;
+        }
+        for &j in &self.bound_upper_rows {
+            bound_multipliers[j] += z[r];
+            r += 1;
+        }
+        for &j in &self.bound_lower_rows {
+            bound_multipliers[j] -= z[r];
+            r += 1;
+        }
+        let elastic_slack = match kind {
+            QpKind::Plain => 0.0,
+            QpKind::Elastic(_) => x[n..].iter().map(|v| v.max(0.0)).sum(),
+        };
+        QpOutcome::Solved(QpSolution {
+            step: x[..n].to_vec(),
+            multipliers,
+            bound_multipliers,
+            elastic_slack,
+            iterations: solver.solution.iterations,
+            reduced_accuracy,
+        })
+    }
+}

@@ -1,0 +1,1109 @@
+//! The SQP iteration: QP step, l1 merit line search with second-order correction,
+//! elastic mode, termination on scaled KKT errors.
+
+use std::io::Write;
+use std::time::Instant;
+
+use clarabel::solver::DefaultSettings;
+
+use crate::bfgs::DampedBfgs;
+use crate::convexification::{
+    BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,
+};
+use crate::kkt::kkt_errors;
+use crate::log::{format_record, LogSink, HEADER};
+use crate::merit::{merit, violation_l1};
+use crate::options::{HessianMode, SqpOptions};
+use crate::problem::{InputError, Nlp, NlpStructure};
+use crate::qp::{QpKind, QpOutcome, QpSolution, QpSubproblem};
+use crate::result::{
+    EvaluationCounts, IterationRecord, KktErrors, SqpResult, SqpStatus, SqpTimings,
+};
+
+/// The SQP solver for one NLP structure.
+pub struct Sqp {
+    structure: NlpStructure,
+    options: SqpOptions,
+    convexification: Box<dyn Convexification>,
+}
+
+impl std::fmt::Debug for Sqp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Sqp")
+            .field("structure", &self.structure)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Values at one point.
+#[derive(Debug, Clone)]
+struct Point {
+    x: Vec<f64>,
+    objective: f64,
+    constraints: Vec<f64>,
+}
+
+/// Why an evaluation failed (function name and detail).
+struct EvalFailure {
+    message: String,
+}
+
+fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
+    values
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(i, &v)| (i, v))
+}
+
+impl Sqp {
+    /// A solver for `structure` with `options` and the default convexification
+    /// [`BlockEigenClipping`]. Fails with a message naming the bad field.
+    pub fn new(structure: NlpStructure, options: SqpOptions) -> Result<Self, InputError> {
+        structure.validate()?;
+        options.validate()?;
+        Ok(Sqp {
+            structure,
+            options,
+            convexification: Box::new(BlockEigenClipping::default()),
+        })
+    }
+
+    /// Replaces the convexification strategy (used with [`HessianMode::Exact`]).
+    pub fn with_convexification(mut self, convexification: Box<dyn Convexification>) -> Self {
+        self.convexification = convexification;
+        self
+    }
+
+    /// The problem structure.
+    pub fn structure(&self) -> &NlpStructure {
+        &self.structure
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SqpOptions {
+        &self.options
+    }
+
+    /// Solves from `x0` without writing a log.
+    pub fn solve(&mut self, nlp: &mut dyn Nlp, x0: &[f64]) -> Result<SqpResult, InputError> {
+        self.run(nlp, x0, None)
+    }
+
+    /// Solves from `x0`, writing the iteration log (per `options.verbosity`) to `log`.
+    pub fn solve_with_log(
+        &mut self,
+        nlp: &mut dyn Nlp,
+        x0: &[f64],
+        log: &mut dyn Write,
+    ) -> Result<SqpResult, InputError> {
+        self.run(nlp, x0, Some(log))
+    }
+
+    fn run<'s>(
+        &'s mut self,
+        nlp: &'s mut dyn Nlp,
+        x0: &[f64],
+        log: Option<&'s mut dyn Write>,
+    ) -> Result<SqpResult, InputError> {
+        let st = &self.structure;
+        let n = st.variables;
+        if x0.len() != n {
+            return Err(InputError::new(
+                "x0",
+                format!("has length {} but the problem has {n} variables", x0.len()),
+            ));
+        }
+        if let Some((j, v)) = first_non_finite(x0) {
+            return Err(InputError::new(
+                format!("x0[{j}]"),
+                format!("= {v}; give a finite starting point"),
+            ));
+        }
+        let mut run = Run::new(st, &self.options, &mut *self.convexification, nlp, log);
+        Ok(run.solve(x0))
+    }
+}
+
+/// State of one solve.
+struct Run<'a> {
+    st: &'a NlpStructure,
+    opt: &'a SqpOptions,
+    convexification: &'a mut dyn Convexification,
+    nlp: &'a mut dyn Nlp,
+    log: LogSink<'a>,
+    timings: SqpTimings,
+    counts: EvaluationCounts,
+    qp: QpSubproblem,
+    /// Position of each user Hessian triplet in the QP Hessian values.
+    hessian_position: Vec<usize>,
+    hessian_rows: Vec<usize>,
+    hessian_cols: Vec<usize>,
+    jacobian_rows: Vec<usize>,
+    jacobian_cols: Vec<usize>,
+    blocks: Vec<std::ops::Range<usize>>,
+    bfgs: Option<(DampedBfgs, Vec<usize>)>,
+    user_hessian: Vec<f64>,
+    /// Storage index of each diagonal entry of the QP Hessian.
+    diagonal_positions: Vec<usize>,
+}
+
+impl<'a> Run<'a> {
+    fn new(
+        st: &'a NlpStructure,
+        opt: &'a SqpOptions,
+        convexification: &'a mut dyn Convexification,
+        nlp: &'a mut dyn Nlp,
+        log: Option<&'a mut dyn Write>,
+    ) -> Self {
+        let n = st.variables;
+        let blocks = st.blocks();
+        let mut settings = DefaultSettings::<f64> {
+            verbose: false,
+            presolve_enable: false,
+            input_sparse_dropzeros: false,
+            tol_gap_abs: opt.qp_tol_gap_abs,
+            tol_gap_rel: opt.qp_tol_gap_rel,
+            tol_feas: opt.qp_tol_feas,
+            max_iter: opt.qp_max_iterations,
+            ..DefaultSettings::default()
+        };
+        settings.max_threads = 1;
+        let (entries, bfgs) = match opt.hessian_mode {
+            HessianMode::Exact => {
+                let mut e = st.hessian_pattern.clone();
+                e.extend(convexification.required_pattern(n, &blocks, &st.hessian_pattern));
+                (e, None)
+            }
+            HessianMode::Bfgs => (
+                Vec::new(),
+                Some(DampedBfgs::new(std::iter::once(0..n).collect())),
+            ),
+            HessianMode::BlockBfgs => (Vec::new(), Some(DampedBfgs::new(blocks.clone()))),
+        };
+        let entries = match &bfgs {
+            Some(b) => b.pattern(),
+            None => entries,
+        };
+        let qp = QpSubproblem::new(st, &entries, settings);
+        let layout = &qp.hessian_layout;
+        // the user's Hessian pattern is part of the QP layout only in exact mode
+        let hessian_position = if bfgs.is_none() {
+            st.hessian_pattern
+                .iter()
+                .map(|&(r, c)| {
+                    layout
+                        .position(r, c)
+                        .expect("pattern entry is in the layout")
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let (hessian_rows, hessian_cols) = layout.entries().into_iter().unzip();
+        let diagonal_positions = (0..n)
+            .map(|j| {
+                layout
+                    .position(j, j)
+                    .expect("the diagonal is in the layout")
+            })
+            .collect();
+        let (jacobian_rows, jacobian_cols) = st.jacobian_pattern.iter().copied().unzip();
+        let bfgs = bfgs.map(|b| {
+            let pos = b
+                .pattern()
+                .iter()
+                .map(|&(r, c)| layout.position(r, c).expect("BFGS entry is in the layout"))
+                .collect();
+            (b, pos)
+        });
+        Run {
+            st,
+            opt,
+            convexification,
+            nlp,
+            log: LogSink::new(log, opt.verbosity),
+            timings: SqpTimings::default(),
+            counts: EvaluationCounts::default(),
+            qp,
+            hessian_position,
+            hessian_rows,
+            hessian_cols,
+            jacobian_rows,
+            jacobian_cols,
+            blocks,
+            bfgs,
+            user_hessian: vec![0.0; st.hessian_pattern.len()],
+            diagonal_positions,
+        }
+    }
+
+    fn clamp(&self, x: &mut [f64]) {
+        for (j, v) in x.iter_mut().enumerate() {
+            *v = v
+                .max(self.st.variable_lower[j])
+                .min(self.st.variable_upper[j]);
+        }
+    }
+
+    /// Objective and constraints at x.
+    fn evaluate(&mut self, x: &[f64]) -> Result<Point, EvalFailure> {
+        let mut c = vec![0.0; self.st.constraints()];
+        self.counts.objective += 1;
+        let f = self.nlp.objective(x).map_err(|e| EvalFailure {
+            message: format!("objective returned an error: {e}"),
+        })?;
+        if !f.is_finite() {
+            return Err(EvalFailure {
+                message: format!("objective returned {f}"),
+            });
+        }
+        self.counts.constraints += 1;
+        self.nlp.constraints(x, &mut c).map_err(|e| EvalFailure {
+            message: format!("constraints returned an error: {e}"),
+        })?;
+        if let Some((i, v)) = first_non_finite(&c) {
+            return Err(EvalFailure {
+                message: format!("constraints returned c[{i}] = {v}"),
+            });
+        }
+        Ok(Point {
+            x: x.to_vec(),
+            objective: f,
+            constraints: c,
+        })
+    }
+
+    /// Gradient and Jacobian at x.
+    fn derivatives(
+        &mut self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> Result<(), EvalFailure> {
+        let t = Instant::now();
+        self.counts.gradient += 1;
+        let r = self.nlp.gradient(x, gradient).map_err(|e| EvalFailure {
+            message: format!("gradient returned an error: {e}"),
+        });
+        let r = r.and_then(|_| match first_non_finite(gradient) {
+            Some((j, v)) => Err(EvalFailure {
+                message: format!("gradient returned g[{j}] = {v}"),
+            }),
+            None => Ok(()),
+        });
+        let r = r.and_then(|_| {
+            self.counts.jacobian += 1;
+            self.nlp
+                .jacobian_values(x, jacobian)
+                .map_err(|e| EvalFailure {
+                    message: format!("jacobian_values returned an error: {e}"),
+                })
+        });
+        let r = r.and_then(|_| match first_non_finite(jacobian) {
+            Some((k, v)) => Err(EvalFailure {
+                message: format!(
+                    "jacobian_values returned entry {k} (row {}, col {}) = {v}",
+                    self.st.jacobian_pattern[k].0, self.st.jacobian_pattern[k].1
+                ),
+            }),
+            None => Ok(()),
+        });
+        self.timings.derivatives += t.elapsed().as_secs_f64();
+        r
+    }
+
+    /// Fills the QP Hessian values; returns the convexification report.
+    fn build_hessian(
+        &mut self,
+        iteration: usize,
+        point: &Point,
+        jacobian: &[f64],
+        multipliers: &[f64],
+    ) -> Result<ConvexificationReport, (SqpStatus, String)> {
+        let t = Instant::now();
+        let result = if let Some((bfgs, pos)) = &self.bfgs {
+            self.qp.hessian_values.fill(0.0);
+            for (v, &p) in bfgs.upper_values().zip(pos) {
+                self.qp.hessian_values[p] = v;
+            }
+            Ok(ConvexificationReport::default())
+        } else {
+            self.counts.hessian += 1;
+            match self.nlp.lagrangian_hessian_values(
+                &point.x,
+                1.0,
+                multipliers,
+                &mut self.user_hessian,
+            ) {
+                Err(e) => Err((
+                    SqpStatus::EvaluationError,
+                    format!("lagrangian_hessian_values returned an error: {e}"),
+                )),
+                Ok(()) => {
+                    if let Some((k, v)) = first_non_finite(&self.user_hessian) {
+                        Err((
+                            SqpStatus::EvaluationError,
+                            format!(
+                                "lagrangian_hessian_values returned entry {k} (row {}, col {}) = {v}",
+                                self.st.hessian_pattern[k].0, self.st.hessian_pattern[k].1
+                            ),
+                        ))
+                    } else {
+                        self.qp.hessian_values.fill(0.0);
+                        for (v, &p) in self.user_hessian.iter().zip(&self.hessian_position) {
+                            self.qp.hessian_values[p] += v;
+                        }
+                        let input = ConvexificationInput {
+                            variables: self.st.variables,
+                            iteration,
+                            hessian_rows: &self.hessian_rows,
+                            hessian_cols: &self.hessian_cols,
+                            jacobian_rows: &self.jacobian_rows,
+                            jacobian_cols: &self.jacobian_cols,
+                            jacobian_values: jacobian,
+                            constraint_lower: &self.st.constraint_lower,
+                            constraint_upper: &self.st.constraint_upper,
+                            constraint_values: &point.constraints,
+                            multipliers,
+                            blocks: &self.blocks,
+                        };
+                        self.convexification
+                            .convexify(&input, &mut self.qp.hessian_values)
+                            .map_err(|e| {
+                                (SqpStatus::QpFailed, format!("convexification failed: {e}"))
+                            })
+                            .and_then(|report| match first_non_finite(&self.qp.hessian_values) {
+                                Some((k, v)) => Err((
+                                    SqpStatus::QpFailed,
+                                    format!("convexification produced Hessian entry {k} = {v}"),
+                                )),
+                                None => Ok(report),
+                            })
+                    }
+                }
+            }
+        };
+        self.timings.hessian += t.elapsed().as_secs_f64();
+        result
+    }
+
+    /// Multiplier estimates for the first exact Hessian: the multipliers of the QP with
+    /// an identity Hessian at the starting point (a projected-gradient step). Left at
+    /// zero if that QP is not solved.
+    fn initial_multipliers(
+        &mut self,
+        point: &Point,
+        gradient: &[f64],
+        jacobian: &[f64],
+        lambda: &mut [f64],
+        nu: &mut [f64],
+    ) {
+        let t = Instant::now();
+        self.qp.hessian_values.fill(0.0);
+        for j in 0..self.st.variables {
+            if let Some(p) = self.qp.hessian_layout.position(j, j) {
+                self.qp.hessian_values[p] = 1.0;
+            }
+        }
+        self.qp.set_jacobian(jacobian);
+        self.qp
+            .set_linearization(self.st, gradient, &point.constraints, &point.x);
+        self.timings.qp_setup += t.elapsed().as_secs_f64();
+        if let QpOutcome::Solved(s) = self.solve_qp(QpKind::Plain) {
+            lambda.copy_from_slice(&s.multipliers);
+            nu.copy_from_slice(&s.bound_multipliers);
+        }
+    }
+
+    /// d'Bd with the current QP Hessian values.
+    fn curvature(&self, d: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for ((&r, &c), &v) in self
+            .hessian_rows
+            .iter()
+            .zip(&self.hessian_cols)
+            .zip(&self.qp.hessian_values)
+        {
+            s += if r == c {
+                v * d[r] * d[r]
+            } else {
+                2.0 * v * d[r] * d[c]
+            };
+        }
+        s
+    }
+
+    /// l1 violation of the linearization c + J d.
+    fn linearized_violation(&self, c: &[f64], jacobian: &[f64], d: &[f64]) -> f64 {
+        let mut lin = c.to_vec();
+        for (k, &(i, j)) in self.st.jacobian_pattern.iter().enumerate() {
+            lin[i] += jacobian[k] * d[j];
+        }
+        violation_l1(self.st, &lin)
+    }
+
+    fn solve_qp(&mut self, kind: QpKind) -> QpOutcome {
+        let t = Instant::now();
+        let out = self.qp.solve(kind);
+        self.timings.qp_solve += t.elapsed().as_secs_f64();
+        if self.log.enabled(2) {
+            let text =
+                match &out {
+                    QpOutcome::Solved(s) => format!(
+                    "       QP {kind:?}: {} in {} iterations, |d| = {:.3e}, elastic slack = {:.3e}",
+                    if s.reduced_accuracy { "almost solved" } else { "solved" },
+                    s.iterations,
+                    s.step.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+                    s.elastic_slack
+                ),
+                    QpOutcome::Infeasible => format!("       QP {kind:?}: primal infeasible"),
+                    QpOutcome::Failed(e) => format!("       QP {kind:?}: failed: {e}"),
+                };
+            self.log.line(2, &text);
+        }
+        out
+    }
+
+    fn converged(&self, k: &KktErrors) -> bool {
+        k.primal_infeasibility <= self.opt.primal_tolerance
+            && k.stationarity <= self.opt.stationarity_tolerance
+            && k.complementarity <= self.opt.complementarity_tolerance
+    }
+
+    fn acceptable(&self, k: &KktErrors) -> bool {
+        k.primal_infeasibility <= self.opt.acceptable_primal_tolerance
+            && k.stationarity <= self.opt.acceptable_stationarity_tolerance
+            && k.complementarity <= self.opt.acceptable_complementarity_tolerance
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &mut self,
+        status: SqpStatus,
+        message: String,
+        point: Point,
+        multipliers: Vec<f64>,
+        bound_multipliers: Vec<f64>,
+        kkt: KktErrors,
+        history: Vec<IterationRecord>,
+        start: Instant,
+    ) -> SqpResult {
+        self.timings.total = start.elapsed().as_secs_f64();
+        let t = &self.timings;
+        if self.log.enabled(1) {
+            let lines = [
+                String::new(),
+                format!("SQP status: {status} ({message})"),
+                format!(
+                    "iterations {}, objective {:.12e}, inf_pr {:.2e}, inf_du {:.2e}, compl {:.2e}",
+                    history.len().saturating_sub(1),
+                    point.objective,
+                    kkt.primal_infeasibility,
+                    kkt.stationarity,
+                    kkt.complementarity
+                ),
+                format!(
+                    "time [s]: total {:.3e} = functions {:.3e} + derivatives {:.3e} + hessian {:.3e} + qp set-up {:.3e} + qp solve {:.3e} + line search {:.3e} (+ rest)",
+                    t.total, t.function_evaluations, t.derivatives, t.hessian, t.qp_setup, t.qp_solve, t.line_search
+                ),
+            ];
+            for l in lines {
+                self.log.line(1, &l);
+            }
+        }
+        SqpResult {
+            status,
+            message,
+            x: point.x,
+            objective: point.objective,
+            constraint_values: point.constraints,
+            constraint_multipliers: multipliers,
+            bound_multipliers,
+            iterations: history.len().saturating_sub(1),
+            kkt,
+            history,
+            timings: self.timings,
+            evaluations: self.counts,
+        }
+    }
+
+    fn solve(&mut self, x0: &[f64]) -> SqpResult {
+        let start = Instant::now();
+        let n = self.st.variables;
+        let m = self.st.constraints();
+        let nj = self.st.jacobian_pattern.len();
+        let mut x = x0.to_vec();
+        self.clamp(&mut x);
+        let mut lambda = vec![0.0; m];
+        let mut nu = vec![0.0; n];
+        let mut gradient = vec![0.0; n];
+        let mut jacobian = vec![0.0; nj];
+        let nan_point = |x: &[f64]| Point {
+            x: x.to_vec(),
+            objective: f64::NAN,
+            constraints: vec![f64::NAN; m],
+        };
+
+        self.log.line(1, HEADER);
+        let t = Instant::now();
+        let first = self.evaluate(&x);
+        self.timings.function_evaluations += t.elapsed().as_secs_f64();
+        let mut point = match first {
+            Ok(p) => p,
+            Err(e) => {
+                let msg = format!("at the starting point: {}", e.message);
+                return self.finish(
+                    SqpStatus::EvaluationError,
+                    msg,
+                    nan_point(&x),
+                    lambda,
+                    nu,
+                    KktErrors::default(),
+                    Vec::new(),
+                    start,
+                );
+            }
+        };
+        if let Err(e) = self.derivatives(&x, &mut gradient, &mut jacobian) {
+            let msg = format!("at the starting point: {}", e.message);
+            return self.finish(
+                SqpStatus::EvaluationError,
+                msg,
+                point,
+                lambda,
+                nu,
+                KktErrors::default(),
+                Vec::new(),
+                start,
+            );
+        }
+        if self.bfgs.is_none() && m > 0 {
+            self.initial_multipliers(&point, &gradient, &jacobian, &mut lambda, &mut nu);
+        }
+        let mut penalty = self.opt.initial_penalty;
+        let mut elastic = false;
+        let mut history: Vec<IterationRecord> = Vec::new();
+        let mut acceptable_count = 0usize;
+        let mut record = IterationRecord::default();
+        let mut iteration = 0usize;
+        loop {
+            let kkt = kkt_errors(
+                self.st,
+                &point.x,
+                &gradient,
+                &point.constraints,
+                &jacobian,
+                &lambda,
+                &nu,
+            );
+            record.iteration = iteration;
+            record.objective = point.objective;
+            record.constraint_violation = kkt.primal_infeasibility;
+            record.stationarity = kkt.stationarity;
+            record.complementarity = kkt.complementarity;
+            history.push(record);
+            self.log.line(1, &format_record(&record));
+            let stop = |s: &mut Self,
+                        status: SqpStatus,
+                        msg: String,
+                        p: Point,
+                        l: Vec<f64>,
+                        v: Vec<f64>,
+                        h: Vec<IterationRecord>| {
+                s.finish(status, msg, p, l, v, kkt, h, start)
+            };
+            if self.converged(&kkt) {
+                return stop(
+                    self,
+                    SqpStatus::Converged,
+                    "scaled KKT errors below tolerances".into(),
+                    point,
+                    lambda,
+                    nu,
+                    history,
+                );
+            }
+            if self.acceptable(&kkt) {
+                acceptable_count += 1;
+            } else {
+                acceptable_count = 0;
+            }
+            if self.opt.acceptable_iterations > 0
+                && acceptable_count >= self.opt.acceptable_iterations
+            {
+                let msg = format!(
+                    "KKT errors at acceptable level for {acceptable_count} consecutive iterates"
+                );
+                return stop(
+                    self,
+                    SqpStatus::AcceptableLevel,
+                    msg,
+                    point,
+                    lambda,
+                    nu,
+                    history,
+                );
+            }
+            if iteration >= self.opt.max_iterations {
+                let (status, msg) = if self.acceptable(&kkt) {
+                    (
+                        SqpStatus::AcceptableLevel,
+                        "iteration limit reached at an acceptable point".to_string(),
+                    )
+                } else {
+                    (
+                        SqpStatus::MaxIterations,
+                        format!("iteration limit {} reached", self.opt.max_iterations),
+                    )
+                };
+                return stop(self, status, msg, point, lambda, nu, history);
+            }
+
+            // QP Hessian
+            let report = match self.build_hessian(iteration, &point, &jacobian, &lambda) {
+                Ok(r) => r,
+                Err((status, msg)) => {
+                    let p = if status == SqpStatus::EvaluationError {
+                        nan_point(&point.x)
+                    } else {
+                        point
+                    };
+                    return stop(self, status, msg, p, lambda, nu, history);
+                }
+            };
+            if report.modified_blocks > 0 && self.log.enabled(2) {
+                self.log.line(
+                    2,
+                    &format!(
+                    "       convexification: {} block(s) modified, largest eigenvalue raise {:.3e}",
+                    report.modified_blocks, report.regularization
+                ),
+                );
+            }
+            let t = Instant::now();
+            self.qp.set_jacobian(&jacobian);
+            self.qp
+                .set_linearization(self.st, &gradient, &point.constraints, &point.x);
+            self.timings.qp_setup += t.elapsed().as_secs_f64();
+
+            let violation = violation_l1(self.st, &point.constraints);
+            let mut qp_iterations = 0u32;
+            // the step: solve (plain, then elastic if needed) and line search
+            let base_hessian = self.qp.hessian_values.clone();
+            let mut shift = 0.0f64;
+            let mut shift_retries = 0usize;
+            let accepted = loop {
+                let sol: QpSolution = if !elastic {
+                    match self.solve_qp(QpKind::Plain) {
+                        QpOutcome::Solved(s) => s,
+                        QpOutcome::Infeasible => {
+                            self.log
+                                .line(2, "       linearization inconsistent: elastic mode");
+                            elastic = true;
+                            continue;
+                        }
+                        QpOutcome::Failed(e) => {
+                            if kkt.primal_infeasibility > self.opt.primal_tolerance {
+                                // an ill-conditioned, nearly inconsistent QP: the elastic QP is better posed
+                                self.log.line(2, &format!("       {e}: elastic mode"));
+                                elastic = true;
+                                continue;
+                            }
+                            return stop(self, SqpStatus::QpFailed, e, point, lambda, nu, history);
+                        }
+                    }
+                } else {
+                    let mut rho = penalty
+                        .max(self.opt.elastic_penalty)
+                        .min(self.opt.elastic_penalty_max);
+                    loop {
+                        let s = match self.solve_qp(QpKind::Elastic(rho)) {
+                            QpOutcome::Solved(s) => s,
+                            QpOutcome::Infeasible => {
+                                return stop(self, SqpStatus::QpFailed, "the elastic QP was reported infeasible (bounds on x inconsistent?)".into(), point, lambda, nu, history);
+                            }
+                            QpOutcome::Failed(e) => {
+                                return stop(
+                                    self,
+                                    SqpStatus::QpFailed,
+                                    format!("elastic QP: {e}"),
+                                    point,
+                                    lambda,
+                                    nu,
+                                    history,
+                                );
+                            }
+                        };
+                        qp_iterations += s.iterations;
+                        let reduction = violation
+                            - self.linearized_violation(&point.constraints, &jacobian, &s.step);
+                        if reduction >= 0.1 * violation || rho >= self.opt.elastic_penalty_max {
+                            penalty = penalty.max(rho);
+                            if rho >= self.opt.elastic_penalty_max
+                                && reduction <= 1e-9 * violation.max(1.0)
+                                && kkt.primal_infeasibility > self.opt.primal_tolerance
+                            {
+                                let msg = format!(
+                                    "the elastic QP at penalty {rho:.1e} cannot reduce the constraint violation {violation:.6e} (l1): locally infeasible"
+                                );
+                                return stop(
+                                    self,
+                                    SqpStatus::LocallyInfeasible,
+                                    msg,
+                                    point,
+                                    lambda,
+                                    nu,
+                                    history,
+                                );
+                            }
+                            break s;
+                        }
+                        rho = (rho * 10.0).min(self.opt.elastic_penalty_max);
+                    }
+                };
+                if !elastic {
+                    qp_iterations += sol.iterations;
+                }
+                // converged with the QP multipliers at the current point?
+                let kkt_qp = kkt_errors(
+                    self.st,
+                    &point.x,
+                    &gradient,
+                    &point.constraints,
+                    &jacobian,
+                    &sol.multipliers,
+                    &sol.bound_multipliers,
+                );
+                if self.converged(&kkt_qp) {
+                    let msg = "scaled KKT errors below tolerances (QP multipliers)".to_string();
+                    return self.finish(
+                        SqpStatus::Converged,
+                        msg,
+                        point,
+                        sol.multipliers,
+                        sol.bound_multipliers,
+                        kkt_qp,
+                        history,
+                        start,
+                    );
+                }
+                let d = &sol.step;
+                let lin_violation = self.linearized_violation(&point.constraints, &jacobian, d);
+                let gd: f64 = gradient.iter().zip(d).map(|(a, b)| a * b).sum();
+                if !elastic {
+                    let dbd = self.curvature(d).max(0.0);
+                    let mut required = sol.multipliers.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let delta = violation - lin_violation;
+                    if delta > 1e-12 * violation.max(1.0) {
+                        required = required.max((gd + 0.5 * dbd) / (0.5 * delta));
+                    }
+                    if required > self.opt.elastic_penalty_max {
+                        // multipliers beyond the largest elastic penalty: the linearization is
+                        // close to inconsistent
+                        self.log.line(2, &format!("       required penalty {required:.3e} exceeds elastic_penalty_max: elastic mode"));
+                        elastic = true;
+                        continue;
+                    }
+                    if penalty < required {
+                        penalty = 1.2 * required + 1e-8;
+                        self.log
+                            .line(2, &format!("       penalty raised to {penalty:.3e}"));
+                    }
+                }
+                let phi0 = merit(point.objective, penalty, violation);
+                let slope = (gd + penalty * (lin_violation - violation)).min(0.0);
+                let allow_shift = shift_retries < MAX_SHIFT_RETRIES;
+                match self.line_search(
+                    &point,
+                    &sol,
+                    &jacobian,
+                    &gradient,
+                    penalty,
+                    phi0,
+                    slope,
+                    elastic,
+                    allow_shift,
+                ) {
+                    Ok(step) => break Some((step, sol)),
+                    Err(LineSearchFailure::TooShort) => {
+                        // the QP model is poor (tiny curvature): shift its diagonal and re-solve
+                        shift = if shift == 0.0 {
+                            SHIFT_INITIAL * base_scale(&base_hessian)
+                        } else {
+                            shift * SHIFT_GROWTH
+                        };
+                        shift_retries += 1;
+                        self.qp.hessian_values.copy_from_slice(&base_hessian);
+                        for &p in &self.diagonal_positions {
+                            self.qp.hessian_values[p] += shift;
+                        }
+                        self.log.line(2, &format!("       step length below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"));
+                        continue;
+                    }
+                    Err(LineSearchFailure::Evaluation(p, msg)) => {
+                        return stop(
+                            self,
+                            SqpStatus::EvaluationError,
+                            msg,
+                            p,
+                            lambda,
+                            nu,
+                            history,
+                        );
+                    }
+                    Err(LineSearchFailure::NoDecrease) => {
+                        if !elastic && kkt.primal_infeasibility > self.opt.primal_tolerance {
+                            self.log
+                                .line(2, "       line search failed: retrying with the elastic QP");
+                            elastic = true;
+                            continue;
+                        }
+                        break None;
+                    }
+                }
+            };
+            let Some((step, sol)) = accepted else {
+                let status = if elastic
+                    && penalty >= self.opt.elastic_penalty_max
+                    && kkt.primal_infeasibility > self.opt.primal_tolerance
+                {
+                    SqpStatus::LocallyInfeasible
+                } else {
+                    SqpStatus::LineSearchFailed
+                };
+                let msg = format!("no step length >= {:.1e} decreases the l1 merit function (penalty {penalty:.3e})", self.opt.min_step);
+                return stop(self, status, msg, point, lambda, nu, history);
+            };
+
+            // take the step
+            let alpha = step.alpha;
+            let old_gradient = gradient.clone();
+            let old_jacobian = jacobian.clone();
+            let old_x = point.x.clone();
+            point = step.point;
+            for (l, s) in lambda.iter_mut().zip(&sol.multipliers) {
+                *l += alpha * (s - *l);
+            }
+            for (v, s) in nu.iter_mut().zip(&sol.bound_multipliers) {
+                *v += alpha * (s - *v);
+            }
+            let xnew = point.x.clone();
+            if let Err(e) = self.derivatives(&xnew, &mut gradient, &mut jacobian) {
+                history.push(IterationRecord {
+                    iteration: iteration + 1,
+                    objective: point.objective,
+                    ..record
+                });
+                return self.finish(
+                    SqpStatus::EvaluationError,
+                    e.message,
+                    point,
+                    lambda,
+                    nu,
+                    KktErrors::default(),
+                    history,
+                    start,
+                );
+            }
+            if let Some((bfgs, _)) = &mut self.bfgs {
+                let t = Instant::now();
+                let s: Vec<f64> = xnew.iter().zip(&old_x).map(|(a, b)| a - b).collect();
+                let mut y: Vec<f64> = gradient
+                    .iter()
+                    .zip(&old_gradient)
+                    .map(|(a, b)| a - b)
+                    .collect();
+                for (k, &(i, j)) in self.st.jacobian_pattern.iter().enumerate() {
+                    y[j] += (jacobian[k] - old_jacobian[k]) * lambda[i];
+                }
+                bfgs.update(&s, &y);
+                self.timings.hessian += t.elapsed().as_secs_f64();
+            }
+            if elastic && sol.elastic_slack <= 1e-9 * (1.0 + violation) {
+                elastic = false;
+            }
+            record = IterationRecord {
+                iteration: iteration + 1,
+                step_length: alpha,
+                penalty,
+                qp_iterations: qp_iterations + step.qp_iterations,
+                regularization: report.regularization + shift,
+                second_order_correction: step.second_order_correction,
+                elastic: sol.elastic_slack > 0.0 || matches!(step.kind, QpKind::Elastic(_)),
+                ..IterationRecord::default()
+            };
+            iteration += 1;
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn line_search(
+        &mut self,
+        point: &Point,
+        sol: &QpSolution,
+        jacobian: &[f64],
+        gradient: &[f64],
+        penalty: f64,
+        phi0: f64,
+        slope: f64,
+        elastic: bool,
+        allow_shift: bool,
+    ) -> Result<AcceptedStep, LineSearchFailure> {
+        let t = Instant::now();
+        let kind = if elastic {
+            QpKind::Elastic(penalty.min(self.opt.elastic_penalty_max))
+        } else {
+            QpKind::Plain
+        };
+        let eta = self.opt.armijo;
+        let slack = 1e-14 * phi0.abs().max(1.0);
+        let mut alpha = 1.0f64;
+        let mut tried_soc = false;
+        let mut last_failure: Option<(Vec<f64>, String)> = None;
+        let mut all_failed = true;
+        let mut soc_qp_iterations = 0u32;
+        let result = loop {
+            let mut xt: Vec<f64> = point
+                .x
+                .iter()
+                .zip(&sol.step)
+                .map(|(x, d)| x + alpha * d)
+                .collect();
+            self.clamp(&mut xt);
+            match self.evaluate(&xt) {
+                Ok(trial) => {
+                    all_failed = false;
+                    let phi = merit(
+                        trial.objective,
+                        penalty,
+                        violation_l1(self.st, &trial.constraints),
+                    );
+                    if self.log.enabled(2) {
+                        self.log.line(
+                            2,
+                            &format!(
+                                "       alpha {alpha:.3e}: merit {phi:.10e} vs {:.10e}",
+                                phi0 + eta * alpha * slope
+                            ),
+                        );
+                    }
+                    if phi <= phi0 + eta * alpha * slope + slack {
+                        break Ok(AcceptedStep {
+                            point: trial,
+                            alpha,
+                            second_order_correction: false,
+                            qp_iterations: soc_qp_iterations,
+                            kind,
+                        });
+                    }
+                    if alpha == 1.0
+                        && !tried_soc
+                        && self.opt.second_order_correction
+                        && !trial.constraints.is_empty()
+                    {
+                        tried_soc = true;
+                        // c0 = c(x + d) - J d
+                        let mut c0 = trial.constraints.clone();
+                        for (k, &(i, j)) in self.st.jacobian_pattern.iter().enumerate() {
+                            c0[i] -= jacobian[k] * sol.step[j];
+                        }
+                        let ts = Instant::now();
+                        self.qp.set_linearization(self.st, gradient, &c0, &point.x);
+                        self.timings.qp_setup += ts.elapsed().as_secs_f64();
+                        let outcome = self.solve_qp(kind);
+                        self.qp
+                            .set_linearization(self.st, gradient, &point.constraints, &point.x);
+                        if let QpOutcome::Solved(s) = outcome {
+                            soc_qp_iterations += s.iterations;
+                            let mut xs: Vec<f64> =
+                                point.x.iter().zip(&s.step).map(|(x, d)| x + d).collect();
+                            self.clamp(&mut xs);
+                            if let Ok(corrected) = self.evaluate(&xs) {
+                                let phis = merit(
+                                    corrected.objective,
+                                    penalty,
+                                    violation_l1(self.st, &corrected.constraints),
+                                );
+                                self.log.line(
+                                    2,
+                                    &format!("       second-order correction: merit {phis:.10e}"),
+                                );
+                                if phis <= phi0 + eta * slope + slack {
+                                    break Ok(AcceptedStep {
+                                        point: corrected,
+                                        alpha: 1.0,
+                                        second_order_correction: true,
+                                        qp_iterations: soc_qp_iterations,
+                                        kind,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+                Err(e) => {
+                    self.log
+                        .line(2, &format!("       alpha {alpha:.3e}: {}", e.message));
+                    last_failure = Some((xt, e.message));
+                }
+            }
+            alpha *= self.opt.backtracking_factor;
+            if allow_shift && alpha < SHORT_STEP && !all_failed {
+                break Err(LineSearchFailure::TooShort);
+            }
+            if alpha < self.opt.min_step {
+                break Err(match last_failure.take() {
+                    Some((xf, msg)) if all_failed => {
+                        // every trial failed to evaluate down to min_step: report where
+                        LineSearchFailure::Evaluation(
+                            Point {
+                                x: xf,
+                                objective: f64::NAN,
+                                constraints: vec![f64::NAN; self.st.constraints()],
+                            },
+                            format!(
+                                "at every line-search trial point down to the minimum step: {msg}"
+                            ),
+                        )
+                    }
+                    _ => LineSearchFailure::NoDecrease,
+                });
+            }
+        };
+        self.timings.line_search += t.elapsed().as_secs_f64();
+        result
+    }
+}
+
+/// A step accepted by the line search.
+struct AcceptedStep {
+    point: Point,
+    alpha: f64,
+    second_order_correction: bool,
+    qp_iterations: u32,
+    kind: QpKind,
+}
+
+/// Step length below which the QP is re-solved with a diagonal shift.
+const SHORT_STEP: f64 = 1e-3;
+/// First diagonal shift, relative to max(1, largest diagonal entry of the QP Hessian).
+const SHIFT_INITIAL: f64 = 1e-4;
+/// Growth factor of the shift between retries.
+const SHIFT_GROWTH: f64 = 100.0;
+/// Retries with a growing shift before the line search backtracks to `min_step`.
+const MAX_SHIFT_RETRIES: usize = 5;
+
+fn base_scale(hessian_values: &[f64]) -> f64 {
+    hessian_values.iter().fold(1.0f64, |a, v| a.max(v.abs()))
+}
+
+enum LineSearchFailure {
+    /// The step length fell below [`SHORT_STEP`]: regularize the QP and retry.
+    TooShort,
+    /// The user's functions failed at every trial point.
+    Evaluation(Point, String),
+    /// No trial point decreased the merit function.
+    NoDecrease,
+}

@@ -1,0 +1,149 @@
+//! Hock-Schittkowski problems (statements, starting points and published optima with
+//! their sources in tests/common/hs_problems.rs), solved with the exact Hessian and
+//! with dense damped BFGS from the standard starting points.
+
+mod common;
+
+use ascent_sqp::{HessianMode, Sqp, SqpOptions, SqpResult, SqpStatus};
+use common::hs_problems::{hock_schittkowski_problems, HsProblem};
+use common::DenseAdNlp;
+
+/// Relative tolerance on f* and x* (absolute below magnitude 1).
+const TOLERANCE: f64 = 1e-6;
+
+fn solve(p: &HsProblem, mode: HessianMode) -> SqpResult {
+    let mut nlp = DenseAdNlp::new(p.n, p.c_lower.len(), p.functions);
+    let structure = nlp.structure(
+        p.x_lower.clone(),
+        p.x_upper.clone(),
+        p.c_lower.clone(),
+        p.c_upper.clone(),
+    );
+    let options = SqpOptions {
+        hessian_mode: mode,
+        verbosity: 0,
+        ..SqpOptions::default()
+    };
+    let log_this = std::env::var("HS_LOG").is_ok_and(|v| v == p.name);
+    let options = SqpOptions {
+        verbosity: if log_this { 2 } else { 0 },
+        ..options
+    };
+    let mut sqp = Sqp::new(structure, options).expect("valid problem");
+    if log_this {
+        sqp.solve_with_log(&mut nlp, &p.x0, &mut std::io::stdout())
+            .expect("valid start")
+    } else {
+        sqp.solve(&mut nlp, &p.x0).expect("valid start")
+    }
+}
+
+/// Largest relative error of x against x* (absolute for |x*| < 1).
+fn x_error(p: &HsProblem, x: &[f64]) -> f64 {
+    x.iter()
+        .zip(&p.x_star)
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+        .fold(0.0, f64::max)
+}
+
+fn f_error(p: &HsProblem, f: f64) -> f64 {
+    (f - p.f_star).abs() / p.f_star.abs().max(1.0)
+}
+
+/// Degenerate problems (HS26, HS46): a zero-curvature direction at x*, so the error in
+/// x scales like (stationarity)^(1/3) (quartic term) or worse; they are held to f* at
+/// 1e-6 and to x* at this looser tolerance.
+const DEGENERATE_X_TOLERANCE: f64 = 2e-2;
+
+fn run_set(mode: HessianMode) -> Vec<(String, SqpResult)> {
+    let mut failures = Vec::new();
+    let mut results = Vec::new();
+    for p in hock_schittkowski_problems() {
+        let r = solve(&p, mode);
+        let (ef, ex) = (f_error(&p, r.objective), x_error(&p, &r.x));
+        println!(
+            "{mode:?} {:5} {:?} {:4} {:.10e} {:.1e} {:.1e}",
+            p.name, r.status, r.iterations, r.objective, ef, ex
+        );
+        if std::env::var("HS_VERBOSE").is_ok() {
+            println!("   x = {:?}\n   kkt = {:?}", r.x, r.kkt);
+        }
+        let ok = if p.degenerate {
+            matches!(
+                r.status,
+                SqpStatus::Converged | SqpStatus::AcceptableLevel | SqpStatus::MaxIterations
+            ) && ef <= TOLERANCE
+                && ex <= DEGENERATE_X_TOLERANCE
+        } else {
+            let e1981 = p.x_star_1981.as_ref().map_or(0.0, |x1981| {
+                r.x.iter()
+                    .zip(x1981)
+                    .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+                    .fold(0.0, f64::max)
+            });
+            r.status == SqpStatus::Converged && ef <= TOLERANCE && ex <= TOLERANCE && e1981 <= 3e-6
+        };
+        if !ok {
+            failures.push(format!(
+                "{} ({:?}, f err {ef:.1e}, x err {ex:.1e}: {})",
+                p.name, r.status, r.message
+            ));
+        }
+        results.push((p.name.to_string(), r));
+    }
+    assert!(failures.is_empty(), "{mode:?}: {failures:#?}");
+    results
+}
+
+#[test]
+fn hock_schittkowski_exact_hessian() {
+    let results = run_set(HessianMode::Exact);
+    assert!(results.len() >= 15);
+}
+
+#[test]
+fn hock_schittkowski_bfgs() {
+    let results = run_set(HessianMode::Bfgs);
+    assert!(results.len() >= 15);
+}
+
+/// Block-diagonal BFGS on problems whose Lagrangian Hessian is block-diagonal in the
+/// given variable blocks (HS6, HS21, HS42 separable; HS48 with blocks {x1}, {x2, x3},
+/// {x4, x5}): each block's BFGS matrix can learn the exact curvature.
+#[test]
+fn block_bfgs_on_block_separable_problems() {
+    let cases: [(&str, Vec<std::ops::Range<usize>>); 4] = [
+        ("HS6", vec![0..1, 1..2]),
+        ("HS21", vec![0..1, 1..2]),
+        ("HS42", vec![0..1, 1..2, 2..3, 3..4]),
+        ("HS48", vec![0..1, 1..3, 3..5]),
+    ];
+    let problems = hock_schittkowski_problems();
+    for (name, blocks) in cases {
+        let p = problems.iter().find(|p| p.name == name).unwrap();
+        let mut nlp = DenseAdNlp::new(p.n, p.c_lower.len(), p.functions);
+        let mut structure = nlp.structure(
+            p.x_lower.clone(),
+            p.x_upper.clone(),
+            p.c_lower.clone(),
+            p.c_upper.clone(),
+        );
+        structure.variable_blocks = blocks;
+        let options = SqpOptions {
+            hessian_mode: HessianMode::BlockBfgs,
+            verbosity: 0,
+            ..SqpOptions::default()
+        };
+        let r = Sqp::new(structure, options)
+            .unwrap()
+            .solve(&mut nlp, &p.x0)
+            .unwrap();
+        println!("BlockBfgs {name} {:?} {}", r.status, r.iterations);
+        assert_eq!(r.status, SqpStatus::Converged, "{}: {}", p.name, r.message);
+        assert!(
+            f_error(p, r.objective) <= TOLERANCE && x_error(p, &r.x) <= TOLERANCE,
+            "{}",
+            p.name
+        );
+    }
+}

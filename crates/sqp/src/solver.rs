@@ -126,6 +126,10 @@ impl Sqp {
     }
 }
 
+/// A penalty more than this factor above the required value is divided by it (once per
+/// iteration), so that an early spike in the multipliers does not keep steps short.
+const PENALTY_DECREASE_RATIO: f64 = 10.0;
+
 /// State of one solve.
 struct Run<'a> {
     st: &'a NlpStructure,
@@ -810,6 +814,14 @@ impl<'a> Run<'a> {
                         penalty = 1.2 * required + 1e-8;
                         self.log
                             .line(2, &format!("       penalty raised to {penalty:.3e}"));
+                    } else if penalty > PENALTY_DECREASE_RATIO * (1.2 * required + 1e-8) {
+                        // a penalty far above what the current step needs (set by poor
+                        // early multipliers) only shortens steps: let it come down gradually
+                        penalty = (penalty / PENALTY_DECREASE_RATIO)
+                            .max(1.2 * required + 1e-8)
+                            .max(self.opt.initial_penalty);
+                        self.log
+                            .line(2, &format!("       penalty lowered to {penalty:.3e}"));
                     }
                 }
                 let phi0 = merit(point.objective, penalty, violation);

@@ -1,0 +1,162 @@
+//! Where each node's variables sit in the NLP vector.
+//!
+//! Node k (0..=N) owns one contiguous block `[s_k (nx), q_k (nu), T_k]`: its state, its
+//! control vector (absent at node N for piecewise-constant controls) and, for a free final
+//! time, its own copy of the final time, chained by `T_k - T_{k+1} = 0` (as acados does) so
+//! that every interval couples only neighbouring blocks and the Hessian stays block-diagonal.
+
+use crate::problem::ControlParameterization;
+use std::ops::Range;
+
+/// Index layout of the NLP variables and constraints.
+#[derive(Clone, Debug)]
+pub(crate) struct Layout {
+    pub intervals: usize,
+    pub nx: usize,
+    pub nu: usize,
+    pub controls: ControlParameterization,
+    pub free_time: bool,
+    pub npath: usize,
+    pub nboundary: usize,
+    block_start: Vec<usize>,
+}
+
+impl Layout {
+    pub fn new(
+        intervals: usize,
+        nx: usize,
+        nu: usize,
+        controls: ControlParameterization,
+        free_time: bool,
+        npath: usize,
+        nboundary: usize,
+    ) -> Self {
+        let mut layout = Self {
+            intervals,
+            nx,
+            nu,
+            controls,
+            free_time,
+            npath,
+            nboundary,
+            block_start: Vec::with_capacity(intervals + 2),
+        };
+        let mut start = 0;
+        for k in 0..=intervals {
+            layout.block_start.push(start);
+            start += nx + layout.control_len(k) + usize::from(free_time);
+        }
+        layout.block_start.push(start);
+        layout
+    }
+
+    fn control_len(&self, k: usize) -> usize {
+        if self.has_control(k) {
+            self.nu
+        } else {
+            0
+        }
+    }
+
+    /// True when node k has its own control vector.
+    pub fn has_control(&self, k: usize) -> bool {
+        k < self.intervals || self.controls == ControlParameterization::PiecewiseLinear
+    }
+
+    /// Number of NLP variables.
+    pub fn variables(&self) -> usize {
+        self.block_start[self.intervals + 1]
+    }
+
+    /// Variable block of node k.
+    pub fn block(&self, k: usize) -> Range<usize> {
+        self.block_start[k]..self.block_start[k + 1]
+    }
+
+    /// State variables of node k.
+    pub fn state(&self, k: usize) -> Range<usize> {
+        let s = self.block_start[k];
+        s..s + self.nx
+    }
+
+    /// Control variables of node k (empty at node N for piecewise-constant controls).
+    pub fn control(&self, k: usize) -> Range<usize> {
+        let s = self.block_start[k] + self.nx;
+        s..s + self.control_len(k)
+    }
+
+    /// The final-time copy of node k (free final time only).
+    pub fn time(&self, k: usize) -> Option<usize> {
+        self.free_time.then(|| self.block_start[k + 1] - 1)
+    }
+
+    /// Node whose control vector is applied at node k (node N uses q_{N-1} when
+    /// controls are piecewise constant).
+    pub fn control_node(&self, k: usize) -> usize {
+        if self.has_control(k) {
+            k
+        } else {
+            k - 1
+        }
+    }
+
+    /// Variable indices of interval k's differentiated inputs (s_k, its controls, T), in the
+    /// order of the interval's sensitivity columns. `None` marks an input that is not a
+    /// variable (a fixed final time).
+    pub fn interval_inputs(&self, k: usize) -> Vec<Option<usize>> {
+        let mut v: Vec<Option<usize>> = self.state(k).map(Some).collect();
+        v.extend(self.control(k).map(Some));
+        if self.controls == ControlParameterization::PiecewiseLinear {
+            v.extend(self.control(k + 1).map(Some));
+        }
+        v.push(self.time(k));
+        v
+    }
+
+    // Constraint rows: per interval nx continuity rows then (free time) one chain row;
+    // then npath rows per node; then the boundary rows.
+
+    /// Rows per interval.
+    fn rows_per_interval(&self) -> usize {
+        self.nx + usize::from(self.free_time)
+    }
+
+    /// Continuity rows of interval k.
+    pub fn continuity_rows(&self, k: usize) -> Range<usize> {
+        let s = k * self.rows_per_interval();
+        s..s + self.nx
+    }
+
+    /// The time-chain row of interval k.
+    pub fn chain_row(&self, k: usize) -> Option<usize> {
+        self.free_time
+            .then(|| k * self.rows_per_interval() + self.nx)
+    }
+
+    /// Nodes where path constraints are enforced: 0..N-1 for piecewise-constant controls
+    /// (node N has no control of its own, as in acados), 0..N for piecewise-linear ones.
+    pub fn path_nodes(&self) -> usize {
+        if self.controls == ControlParameterization::PiecewiseLinear {
+            self.intervals + 1
+        } else {
+            self.intervals
+        }
+    }
+
+    /// Path-constraint rows of node k.
+    pub fn path_rows(&self, k: usize) -> Range<usize> {
+        let s = self.intervals * self.rows_per_interval() + k * self.npath;
+        s..s + self.npath
+    }
+
+    /// Boundary-constraint rows.
+    pub fn boundary_rows(&self) -> Range<usize> {
+        let s = self.intervals * self.rows_per_interval() + self.path_nodes() * self.npath;
+        s..s + self.nboundary
+    }
+
+    /// Number of constraints.
+    pub fn constraints(&self) -> usize {
+        self.boundary_rows().end
+    }
+}

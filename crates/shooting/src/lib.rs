@@ -1,0 +1,35 @@
+//! Direct multiple shooting (Bock & Plitt 1984): an optimal control problem becomes an NLP
+//! over node states, controls and the final time, solved by `ascent-sqp`.
+//!
+//! - The problem: [`OcpModel`] (dynamics, running and Mayer costs, path and boundary
+//!   constraints, generic over the scalar), [`OcpBounds`], [`FinalTime`], [`Scaling`].
+//! - The transcription ([`Transcription`]): N intervals on a uniform normalized grid, time
+//!   scaled by the final time, piecewise-constant or piecewise-linear controls, continuity
+//!   `Phi(s_k, q_k, T_k) - s_{k+1} = 0` with exact sensitivities from `ascent-ode`, one
+//!   variable block per node (`[s_k, q_k, T_k]`, the final time copied per node and chained),
+//!   the exact Lagrangian Hessian from second-order sensitivities, intervals in parallel.
+//! - [`solve`] runs it end to end and returns an [`OcpSolution`] with a dense re-integration.
+
+mod guess;
+mod layout;
+mod model;
+mod nlp;
+mod point_function;
+mod problem;
+mod shooting_interval;
+mod solution;
+mod solve;
+mod stagewise_convexification;
+mod transcription;
+
+pub use guess::{describe as describe_guess, InitialGuess};
+pub use model::OcpModel;
+pub use problem::{
+    Bounds, ControlParameterization, FinalTime, OcpBounds, ProblemError, Scaling,
+    TranscriptionOptions,
+};
+pub use shooting_interval::MAX_CONTROLS;
+pub use solution::{DenseTrajectory, OcpSolution};
+pub use solve::{solve, ConvexificationChoice, OptimalControlProblem, SolveOptions};
+pub use stagewise_convexification::{StageFallback, StagewiseConvexification};
+pub use transcription::{NodeValues, Transcription};

@@ -1,0 +1,235 @@
+//! The [`Nlp`] implementation of the transcription (scaled units throughout).
+//!
+//! Scaling: NLP variable `v~ = v / s_v`; continuity rows are divided by the state scale,
+//! time-chain rows by the time scale, path and boundary rows by their scales, the objective
+//! by the objective scale. With SQP multipliers `lambda~` of the scaled rows, the physical
+//! weights of the interval maps are `lambda~_i / s_i`, and every Hessian entry is multiplied
+//! by the scales of its two variables.
+
+use ascent_sqp::{EvalError, Nlp};
+
+use crate::model::OcpModel;
+use crate::point_function::{values_and_jacobian, weighted_hessian, PointFunction};
+use crate::transcription::{eval_error, Endpoint, PathAtNode, Transcription};
+
+impl<M: OcpModel> Transcription<'_, M> {
+    fn scatter_hessian(
+        &self,
+        inputs: &[Option<usize>],
+        dense: impl Fn(usize, usize) -> f64,
+        values: &mut [f64],
+    ) {
+        for (a, va) in inputs.iter().enumerate() {
+            let Some(va) = *va else { continue };
+            for (b, vb) in inputs.iter().enumerate().skip(a) {
+                let Some(vb) = *vb else { continue };
+                let h = dense(a, b);
+                if h == 0.0 {
+                    continue;
+                }
+                let key = (va.min(vb), va.max(vb));
+                let idx = self.hessian_index[&key];
+                values[idx] += h * self.variable_scale[va] * self.variable_scale[vb];
+            }
+        }
+    }
+}
+
+impl<M: OcpModel> Nlp for Transcription<'_, M> {
+    fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
+        self.ensure_values(x)?;
+        Ok(self.physical_objective() / self.scaling.objective)
+    }
+
+    fn gradient(&mut self, x: &[f64], gradient: &mut [f64]) -> Result<(), EvalError> {
+        self.ensure_jacobians(x)?;
+        gradient.iter_mut().for_each(|g| *g = 0.0);
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let (_, jac) = values_and_jacobian(&Endpoint(self.model), &self.endpoint_point(nodes));
+        for (a, v) in self.endpoint_inputs().iter().enumerate() {
+            if let Some(v) = v {
+                gradient[*v] += jac.get(0, a);
+            }
+        }
+        if self.model.has_running_cost() {
+            let nx = self.layout.nx;
+            let jacobians = self.cache.jacobians.as_ref().unwrap();
+            for (k, j) in jacobians.iter().enumerate() {
+                for (a, v) in self.layout.interval_inputs(k).iter().enumerate() {
+                    if let Some(v) = v {
+                        gradient[*v] += j.get(nx, self.interval_column(a));
+                    }
+                }
+            }
+        }
+        for (g, s) in gradient.iter_mut().zip(&self.variable_scale) {
+            *g *= s / self.scaling.objective;
+        }
+        Ok(())
+    }
+
+    fn constraints(&mut self, x: &[f64], c: &mut [f64]) -> Result<(), EvalError> {
+        self.ensure_values(x)?;
+        let l = &self.layout;
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let ends = self.cache.ends.as_ref().unwrap();
+        for (k, (_, end)) in ends.iter().enumerate() {
+            for (i, r) in l.continuity_rows(k).enumerate() {
+                c[r] = (end[i] - nodes.states[k + 1][i]) / self.constraint_scale[r];
+            }
+            if let Some(r) = l.chain_row(k) {
+                c[r] = (nodes.final_times[k] - nodes.final_times[k + 1]) / self.constraint_scale[r];
+            }
+        }
+        for k in 0..l.path_nodes() {
+            if l.npath == 0 {
+                break;
+            }
+            let f = PathAtNode {
+                model: self.model,
+                tau: self.tau[k],
+            };
+            let mut out = vec![0.0; l.npath];
+            f.eval(&self.path_point(nodes, k), &mut out);
+            for (i, r) in l.path_rows(k).enumerate() {
+                c[r] = out[i] / self.constraint_scale[r];
+            }
+        }
+        if l.nboundary > 0 {
+            let mut out = vec![0.0; 1 + l.nboundary];
+            Endpoint(self.model).eval(&self.endpoint_point(nodes), &mut out);
+            for (i, r) in l.boundary_rows().enumerate() {
+                c[r] = out[1 + i] / self.constraint_scale[r];
+            }
+        }
+        if let Some(i) = c.iter().position(|v| !v.is_finite()) {
+            return Err(EvalError::new(format!("constraint row {i} is not finite")));
+        }
+        Ok(())
+    }
+
+    fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        self.ensure_jacobians(x)?;
+        let l = &self.layout;
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let jacobians = self.cache.jacobians.as_ref().unwrap();
+        let sv = &self.variable_scale;
+        let mut pos = 0;
+        let mut put = |v: f64| {
+            values[pos] = v;
+            pos += 1;
+        };
+        for k in 0..l.intervals {
+            let inputs = l.interval_inputs(k);
+            for (i, r) in l.continuity_rows(k).enumerate() {
+                let sr = self.constraint_scale[r];
+                for (a, v) in inputs.iter().enumerate() {
+                    if let Some(v) = v {
+                        put(jacobians[k].get(i, self.interval_column(a)) * sv[*v] / sr);
+                    }
+                }
+                put(-sv[l.state(k + 1).start + i] / sr);
+            }
+            if l.chain_row(k).is_some() {
+                put(1.0);
+                put(-1.0);
+            }
+        }
+        for k in 0..l.path_nodes() {
+            if l.npath == 0 {
+                break;
+            }
+            let f = PathAtNode {
+                model: self.model,
+                tau: self.tau[k],
+            };
+            let (_, jac) = values_and_jacobian(&f, &self.path_point(nodes, k));
+            let inputs = self.path_inputs(k);
+            for (i, r) in l.path_rows(k).enumerate() {
+                for (a, v) in inputs.iter().enumerate() {
+                    if let Some(v) = v {
+                        put(jac.get(i, a) * sv[*v] / self.constraint_scale[r]);
+                    }
+                }
+            }
+        }
+        if l.nboundary > 0 {
+            let (_, jac) = values_and_jacobian(&Endpoint(self.model), &self.endpoint_point(nodes));
+            let inputs = self.endpoint_inputs();
+            for (i, r) in l.boundary_rows().enumerate() {
+                for (a, v) in inputs.iter().enumerate() {
+                    if let Some(v) = v {
+                        put(jac.get(1 + i, a) * sv[*v] / self.constraint_scale[r]);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn lagrangian_hessian_values(
+        &mut self,
+        x: &[f64],
+        objective_factor: f64,
+        multipliers: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        self.ensure_values(x)?;
+        values.iter_mut().for_each(|v| *v = 0.0);
+        let l = &self.layout;
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let ends = self.cache.ends.as_ref().unwrap();
+        let running = self.model.has_running_cost();
+        let sigma = objective_factor / self.scaling.objective;
+        let hessians = self.map_intervals(|k| {
+            let system = self.interval_system(k);
+            let (x0, p) = self.interval_point(nodes, k);
+            let mut w: Vec<f64> = l
+                .continuity_rows(k)
+                .map(|r| multipliers[r] / self.constraint_scale[r])
+                .collect();
+            if running {
+                w.push(sigma);
+            }
+            let s = ends[k]
+                .0
+                .second_order(&system, 0.0, 1.0, &x0, &p, &w)
+                .map_err(|e| eval_error(k, e))?;
+            Ok(s.weighted_hessian)
+        })?;
+        for (k, h) in hessians.iter().enumerate() {
+            let inputs = l.interval_inputs(k);
+            self.scatter_hessian(
+                &inputs,
+                |a, b| h.get(self.interval_column(a), self.interval_column(b)),
+                values,
+            );
+        }
+        for k in 0..l.path_nodes() {
+            if l.npath == 0 {
+                break;
+            }
+            let f = PathAtNode {
+                model: self.model,
+                tau: self.tau[k],
+            };
+            let w: Vec<f64> = l
+                .path_rows(k)
+                .map(|r| multipliers[r] / self.constraint_scale[r])
+                .collect();
+            let h = weighted_hessian(&f, &self.path_point(nodes, k), &w);
+            self.scatter_hessian(&self.path_inputs(k), |a, b| h.get(a, b), values);
+        }
+        let mut w = vec![sigma];
+        w.extend(
+            l.boundary_rows()
+                .map(|r| multipliers[r] / self.constraint_scale[r]),
+        );
+        let h = weighted_hessian(&Endpoint(self.model), &self.endpoint_point(nodes), &w);
+        self.scatter_hessian(&self.endpoint_inputs(), |a, b| h.get(a, b), values);
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(EvalError::new(format!("Hessian entry {i} is not finite")));
+        }
+        Ok(())
+    }
+}

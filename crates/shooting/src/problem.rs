@@ -1,0 +1,310 @@
+//! Bounds, final time, scaling and transcription options of an optimal control problem.
+
+use ascent_ode::Method;
+use std::fmt;
+
+/// Lower and upper bounds of a vector (`f64::INFINITY` magnitudes for none; equal values fix it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bounds {
+    /// Lower bounds.
+    pub lower: Vec<f64>,
+    /// Upper bounds.
+    pub upper: Vec<f64>,
+}
+
+impl Bounds {
+    /// No bounds on `n` components.
+    pub fn free(n: usize) -> Self {
+        Self {
+            lower: vec![f64::NEG_INFINITY; n],
+            upper: vec![f64::INFINITY; n],
+        }
+    }
+
+    /// Every component fixed to `values`.
+    pub fn fixed(values: &[f64]) -> Self {
+        Self {
+            lower: values.to_vec(),
+            upper: values.to_vec(),
+        }
+    }
+
+    /// Bounds from lower and upper slices.
+    pub fn new(lower: &[f64], upper: &[f64]) -> Self {
+        Self {
+            lower: lower.to_vec(),
+            upper: upper.to_vec(),
+        }
+    }
+
+    /// Number of components.
+    pub fn len(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// True for zero components.
+    pub fn is_empty(&self) -> bool {
+        self.lower.is_empty()
+    }
+
+    /// Component-wise intersection with `other`.
+    pub fn intersect(&self, other: &Bounds) -> Bounds {
+        Bounds {
+            lower: self
+                .lower
+                .iter()
+                .zip(&other.lower)
+                .map(|(a, b)| a.max(*b))
+                .collect(),
+            upper: self
+                .upper
+                .iter()
+                .zip(&other.upper)
+                .map(|(a, b)| a.min(*b))
+                .collect(),
+        }
+    }
+
+    fn validate(&self, field: &str, n: usize) -> Result<(), ProblemError> {
+        if self.lower.len() != n || self.upper.len() != n {
+            return Err(ProblemError::new(
+                field,
+                format!(
+                    "has {} lower and {} upper bounds, expected {n}",
+                    self.lower.len(),
+                    self.upper.len()
+                ),
+            ));
+        }
+        for i in 0..n {
+            let (lo, hi) = (self.lower[i], self.upper[i]);
+            if lo.is_nan() || hi.is_nan() {
+                return Err(ProblemError::new(
+                    format!("{field}[{i}]"),
+                    "is NaN; use +-infinity for no bound",
+                ));
+            }
+            if lo > hi {
+                return Err(ProblemError::new(
+                    format!("{field}[{i}]"),
+                    format!("lower bound {lo} exceeds upper bound {hi}; swap or fix them"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The final time `tf` (the initial time is 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FinalTime {
+    /// Fixed final time (time units).
+    Fixed(f64),
+    /// Free final time with bounds and an initial guess (time units).
+    Free {
+        /// Lower bound (> 0).
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+        /// Initial guess, inside the bounds.
+        guess: f64,
+    },
+}
+
+impl FinalTime {
+    /// The guess (or the fixed value).
+    pub fn guess(&self) -> f64 {
+        match *self {
+            FinalTime::Fixed(t) => t,
+            FinalTime::Free { guess, .. } => guess,
+        }
+    }
+
+    /// True when the final time is an optimization variable.
+    pub fn is_free(&self) -> bool {
+        matches!(self, FinalTime::Free { .. })
+    }
+}
+
+/// All bounds of the problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OcpBounds {
+    /// Bounds on x(0) (equal bounds fix the initial state).
+    pub initial_state: Bounds,
+    /// Bounds on x(tf).
+    pub final_state: Bounds,
+    /// Bounds on the state at every node.
+    pub state: Bounds,
+    /// Bounds on the controls.
+    pub control: Bounds,
+    /// Bounds of the path constraints.
+    pub path: Bounds,
+    /// Bounds of the boundary constraints.
+    pub boundary: Bounds,
+}
+
+/// How controls vary over a shooting interval.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControlParameterization {
+    /// One constant value per interval (N control vectors).
+    PiecewiseConstant,
+    /// Continuous, linear on each interval between node values (N + 1 control vectors).
+    PiecewiseLinear,
+}
+
+/// Scales: the NLP works with `x / scale`. Choose them near the typical magnitude of each
+/// quantity (for the vehicle: h ~ 1e5 ft, V ~ 1e4 ft/s, gamma ~ 0.1 rad, W ~ 1e5 lb).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scaling {
+    /// One scale per state (state units); continuity constraints are scaled alike.
+    pub state: Vec<f64>,
+    /// One scale per control (control units).
+    pub control: Vec<f64>,
+    /// Scale of the final time (time units).
+    pub time: f64,
+    /// Scale of the objective (objective units).
+    pub objective: f64,
+    /// One scale per path constraint.
+    pub path: Vec<f64>,
+    /// One scale per boundary constraint.
+    pub boundary: Vec<f64>,
+}
+
+/// Options of the transcription.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TranscriptionOptions {
+    /// Number of shooting intervals N (default 50).
+    pub intervals: usize,
+    /// Control parameterization (default piecewise constant).
+    pub controls: ControlParameterization,
+    /// Integrator on each interval (default RK4 with 4 steps).
+    pub integrator: Method,
+    /// Integrate the intervals in parallel (rayon); results are identical to serial.
+    pub parallel: bool,
+}
+
+impl Default for TranscriptionOptions {
+    fn default() -> Self {
+        Self {
+            intervals: 50,
+            controls: ControlParameterization::PiecewiseConstant,
+            integrator: Method::Rk4 { steps: 4 },
+            parallel: true,
+        }
+    }
+}
+
+/// Bad problem data: the field and the fix.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ProblemError {
+    /// The offending field, e.g. `bounds.state[2]`.
+    pub field: String,
+    /// What is wrong and what to do.
+    pub message: String,
+}
+
+impl ProblemError {
+    /// A problem error for `field`.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for ProblemError {}
+
+/// Checks sizes and consistency of bounds, final time, scaling and options against the
+/// model's dimensions `(nx, nu, npath, nboundary)`.
+pub(crate) fn validate(
+    (nx, nu, npath, nbound): (usize, usize, usize, usize),
+    bounds: &OcpBounds,
+    final_time: &FinalTime,
+    scaling: &Scaling,
+    options: &TranscriptionOptions,
+) -> Result<(), ProblemError> {
+    bounds.initial_state.validate("bounds.initial_state", nx)?;
+    bounds.final_state.validate("bounds.final_state", nx)?;
+    bounds.state.validate("bounds.state", nx)?;
+    bounds.control.validate("bounds.control", nu)?;
+    bounds.path.validate("bounds.path", npath)?;
+    bounds.boundary.validate("bounds.boundary", nbound)?;
+    for (name, b) in [
+        (
+            "initial_state",
+            bounds.initial_state.intersect(&bounds.state),
+        ),
+        ("final_state", bounds.final_state.intersect(&bounds.state)),
+    ] {
+        b.validate(&format!("bounds.{name} within bounds.state"), nx)?;
+    }
+    match *final_time {
+        FinalTime::Fixed(t) => {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(ProblemError::new(
+                    "final_time",
+                    format!("fixed final time {t} must be finite and > 0"),
+                ));
+            }
+        }
+        FinalTime::Free {
+            lower,
+            upper,
+            guess,
+        } => {
+            if !(lower > 0.0 && lower.is_finite()) {
+                return Err(ProblemError::new(
+                    "final_time.lower",
+                    format!("= {lower}; the final time bound must be finite and > 0"),
+                ));
+            }
+            if upper.is_nan() || upper < lower {
+                return Err(ProblemError::new(
+                    "final_time.upper",
+                    format!("= {upper} is below final_time.lower = {lower}"),
+                ));
+            }
+            if !(guess >= lower && guess <= upper) {
+                return Err(ProblemError::new(
+                    "final_time.guess",
+                    format!("= {guess} lies outside [{lower}, {upper}]"),
+                ));
+            }
+        }
+    }
+    let positive = |field: &str, v: &[f64], n: usize| -> Result<(), ProblemError> {
+        if v.len() != n {
+            return Err(ProblemError::new(
+                field,
+                format!("has {} entries, expected {n}", v.len()),
+            ));
+        }
+        if let Some(i) = v.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(ProblemError::new(
+                format!("{field}[{i}]"),
+                format!("= {}; scales must be finite and > 0", v[i]),
+            ));
+        }
+        Ok(())
+    };
+    positive("scaling.state", &scaling.state, nx)?;
+    positive("scaling.control", &scaling.control, nu)?;
+    positive("scaling.time", &[scaling.time], 1)?;
+    positive("scaling.objective", &[scaling.objective], 1)?;
+    positive("scaling.path", &scaling.path, npath)?;
+    positive("scaling.boundary", &scaling.boundary, nbound)?;
+    if options.intervals == 0 {
+        return Err(ProblemError::new(
+            "transcription.intervals",
+            "must be at least 1",
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,73 @@
+//! One shooting interval as an ODE in its normalized time, with the controls and the final
+//! time as parameters.
+//!
+//! Interval k covers normalized time `tau in [tau_k, tau_{k+1}]`, physical time `t = tau T`.
+//! With `sigma in [0, 1]` the fraction of the interval, `tau = tau_k + sigma dtau_k` and
+//!
+//! ```text
+//! dx/dsigma = T dtau_k f(t, x, u(sigma)),   u = q_k (piecewise constant) or
+//!                                            u = (1 - sigma) q_k + sigma q_{k+1} (linear),
+//! dl/dsigma = T dtau_k L(t, x, u)            (running cost as a quadrature state),
+//! ```
+//!
+//! integrated over `sigma in [0, 1]`. The parameters are `p = (q_k, [q_{k+1}], T)`, so the
+//! derivative with respect to the final time is an ordinary parameter derivative.
+
+use crate::model::OcpModel;
+use ascent_ode::{OdeSystem, RhsError, Scalar};
+
+/// Largest number of controls an interval supports (stack buffer size).
+pub const MAX_CONTROLS: usize = 16;
+
+/// The ODE of one shooting interval.
+pub(crate) struct ShootingInterval<'a, M> {
+    pub model: &'a M,
+    pub tau_start: f64,
+    pub tau_length: f64,
+    pub piecewise_linear: bool,
+}
+
+impl<M: OcpModel> ShootingInterval<'_, M> {
+    fn running(&self) -> bool {
+        self.model.has_running_cost()
+    }
+}
+
+impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
+    fn state_dim(&self) -> usize {
+        self.model.state_dim() + usize::from(self.running())
+    }
+
+    fn parameter_dim(&self) -> usize {
+        let nu = self.model.control_dim();
+        if self.piecewise_linear {
+            2 * nu + 1
+        } else {
+            nu + 1
+        }
+    }
+
+    fn rhs<D: Scalar>(&self, sigma: D, x: &[D], p: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+        let nx = self.model.state_dim();
+        let nu = self.model.control_dim();
+        let tf = p[p.len() - 1];
+        let mut u = [D::zero(); MAX_CONTROLS];
+        if self.piecewise_linear {
+            for i in 0..nu {
+                u[i] = p[i] + (p[nu + i] - p[i]) * sigma;
+            }
+        } else {
+            u[..nu].copy_from_slice(&p[..nu]);
+        }
+        let t = tf * (sigma * self.tau_length + self.tau_start);
+        let rate = tf * self.tau_length;
+        self.model.dynamics(t, &x[..nx], &u[..nu], &mut dx[..nx])?;
+        for d in dx[..nx].iter_mut() {
+            *d *= rate;
+        }
+        if self.running() {
+            dx[nx] = self.model.running_cost(t, &x[..nx], &u[..nu]) * rate;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,168 @@
+//! The result of an optimal control solve, with a dense re-integration of the optimum.
+
+use ascent_ode::{sample_trajectory, AdaptiveOptions, Method};
+use ascent_sqp::{SqpResult, SqpStatus};
+
+use crate::model::OcpModel;
+use crate::transcription::{NodeValues, Transcription};
+
+/// A trajectory sampled densely in time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DenseTrajectory {
+    /// Sample times (time units), ascending from 0 to tf.
+    pub times: Vec<f64>,
+    /// State at each sample.
+    pub states: Vec<Vec<f64>>,
+    /// Control at each sample.
+    pub controls: Vec<Vec<f64>>,
+}
+
+/// The solution of an optimal control problem (physical units throughout).
+#[derive(Clone, Debug)]
+pub struct OcpSolution {
+    /// Why the SQP stopped.
+    pub status: SqpStatus,
+    /// A sentence saying why.
+    pub message: String,
+    /// Objective (Mayer plus integral), model units.
+    pub objective: f64,
+    /// Final time tf (time units).
+    pub final_time: f64,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// Node times t_k = tau_k tf (N + 1).
+    pub node_times: Vec<f64>,
+    /// Node states s_k (N + 1).
+    pub states: Vec<Vec<f64>>,
+    /// Control at each node (N + 1; piecewise constant: the last repeats q_{N-1}).
+    pub controls: Vec<Vec<f64>>,
+    /// Continuity multipliers of each interval in physical units (costate estimates at
+    /// t_{k+1}, up to the sign convention `L = f + lambda' (Phi - s_{k+1})`).
+    pub costates: Vec<Vec<f64>>,
+    /// Largest continuity defect |Phi_k - s_{k+1}| divided by the state scale.
+    pub max_continuity_defect: f64,
+    /// Largest violation of a variable bound, path or boundary constraint (scaled units).
+    pub max_constraint_violation: f64,
+    /// The optimal controls re-integrated from s_0 with DOPRI5 at rtol = atol = 1e-10.
+    pub dense: DenseTrajectory,
+    /// Largest deviation of the re-integrated trajectory from the node states at the node
+    /// times, divided by the state scale.
+    pub dense_deviation: f64,
+    /// The SQP result (scaled NLP variables, multipliers, history, timings).
+    pub sqp: SqpResult,
+}
+
+impl<M: OcpModel> Transcription<'_, M> {
+    /// Builds the solution report from the SQP result.
+    pub fn solution(&mut self, sqp: SqpResult, samples_per_interval: usize) -> OcpSolution {
+        let nodes = self.unpack(&sqp.x);
+        let objective = self.objective_value(&sqp.x).unwrap_or(f64::NAN);
+        let l = &self.layout;
+        let tf = nodes.final_times[l.intervals];
+        let costates = (0..l.intervals)
+            .map(|k| {
+                l.continuity_rows(k)
+                    .map(|r| {
+                        sqp.constraint_multipliers
+                            .get(r)
+                            .copied()
+                            .unwrap_or(f64::NAN)
+                            / self.constraint_scale[r]
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut max_defect: f64 = 0.0;
+        let mut max_violation: f64 = 0.0;
+        let structure = self.structure();
+        for (r, c) in sqp.constraint_values.iter().enumerate() {
+            let lo = structure.constraint_lower[r];
+            let hi = structure.constraint_upper[r];
+            let v = (lo - c).max(c - hi).max(0.0);
+            if (0..l.intervals).any(|k| l.continuity_rows(k).contains(&r)) {
+                max_defect = max_defect.max(v);
+            } else {
+                max_violation = max_violation.max(v);
+            }
+        }
+        for (j, x) in sqp.x.iter().enumerate() {
+            let v = (structure.variable_lower[j] - x)
+                .max(x - structure.variable_upper[j])
+                .max(0.0);
+            max_violation = max_violation.max(v);
+        }
+        let (dense, dense_deviation) = self.reintegrate(&nodes, samples_per_interval.max(1));
+        OcpSolution {
+            status: sqp.status,
+            message: sqp.message.clone(),
+            objective,
+            final_time: tf,
+            iterations: sqp.iterations,
+            node_times: self.tau.iter().map(|t| t * tf).collect(),
+            states: nodes.states.clone(),
+            controls: nodes.controls.clone(),
+            costates,
+            max_continuity_defect: max_defect,
+            max_constraint_violation: max_violation,
+            dense,
+            dense_deviation,
+            sqp,
+        }
+    }
+
+    /// Re-integrates the optimal controls from s_0 through all intervals.
+    fn reintegrate(&self, nodes: &NodeValues, samples: usize) -> (DenseTrajectory, f64) {
+        let l = &self.layout;
+        let nx = l.nx;
+        let method = Method::Dopri5(AdaptiveOptions {
+            rtol: 1e-10,
+            atol: 1e-10,
+            ..Default::default()
+        });
+        let tf = nodes.final_times[l.intervals];
+        let mut dense = DenseTrajectory {
+            times: Vec::new(),
+            states: Vec::new(),
+            controls: Vec::new(),
+        };
+        let mut deviation: f64 = 0.0;
+        let mut x = nodes.states[0].clone();
+        let sigmas: Vec<f64> = (0..=samples).map(|j| j as f64 / samples as f64).collect();
+        let mut current = nodes.clone();
+        for k in 0..l.intervals {
+            current.states[k] = x.clone();
+            let (x0, p) = self.interval_point(&current, k);
+            let Ok(traj) = sample_trajectory(
+                &self.interval_system(k),
+                &method,
+                0.0,
+                1.0,
+                &x0,
+                &p,
+                &sigmas,
+            ) else {
+                return (dense, f64::INFINITY);
+            };
+            let skip = usize::from(k > 0);
+            for (j, s) in traj.times.iter().zip(&traj.states).skip(skip) {
+                let tau = self.tau[k] + j * (self.tau[k + 1] - self.tau[k]);
+                dense.times.push(tau * tf);
+                dense.states.push(s[..nx].to_vec());
+                let u: Vec<f64> = match self.options.controls {
+                    crate::ControlParameterization::PiecewiseConstant => nodes.controls[k].clone(),
+                    crate::ControlParameterization::PiecewiseLinear => nodes.controls[k]
+                        .iter()
+                        .zip(&nodes.controls[k + 1])
+                        .map(|(a, b)| a + (b - a) * j)
+                        .collect(),
+                };
+                dense.controls.push(u);
+            }
+            x = traj.states[samples][..nx].to_vec();
+            for ((xi, si), scale) in x.iter().zip(&nodes.states[k + 1]).zip(&self.scaling.state) {
+                deviation = deviation.max((xi - si).abs() / scale);
+            }
+        }
+        (dense, deviation)
+    }
+}

@@ -1,0 +1,113 @@
+//! Solving an optimal control problem: transcription -> NLP -> SQP -> solution.
+
+use std::io::Write;
+
+use ascent_sqp::{BlockEigenClipping, Sqp, SqpOptions};
+
+use crate::guess::InitialGuess;
+use crate::model::OcpModel;
+use crate::problem::{FinalTime, OcpBounds, ProblemError, Scaling, TranscriptionOptions};
+use crate::solution::OcpSolution;
+use crate::stagewise_convexification::StageFallback;
+use crate::transcription::Transcription;
+
+/// An optimal control problem: model, bounds, final time and scales.
+#[derive(Clone, Debug)]
+pub struct OptimalControlProblem<M> {
+    /// The model's functions.
+    pub model: M,
+    /// All bounds.
+    pub bounds: OcpBounds,
+    /// Fixed or free final time.
+    pub final_time: FinalTime,
+    /// Scales of states, controls, time, objective and constraints.
+    pub scaling: Scaling,
+}
+
+/// How the exact Lagrangian Hessian is made convex for the QPs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConvexificationChoice {
+    /// Stage-wise (Verschueren et al. 2017) where it applies (piecewise-constant controls,
+    /// block-diagonal Hessian), else per-block eigenvalue clipping. `floor` is the smallest
+    /// eigenvalue of each reduced control Hessian (scaled units).
+    Stagewise {
+        /// Eigenvalue floor (scaled units).
+        floor: f64,
+        /// Treatment of stages whose reduced Hessian is not positive definite.
+        fallback: StageFallback,
+    },
+    /// Per-node-block eigenvalue clipping (`ascent_sqp::BlockEigenClipping`).
+    BlockClipping {
+        /// Eigenvalue floor (scaled units).
+        floor: f64,
+    },
+}
+
+impl Default for ConvexificationChoice {
+    fn default() -> Self {
+        ConvexificationChoice::Stagewise {
+            floor: 1e-6,
+            fallback: StageFallback::RegularizeStage,
+        }
+    }
+}
+
+/// Everything that controls a solve.
+#[derive(Clone, Debug, Default)]
+pub struct SolveOptions {
+    /// Convexification of the exact Hessian (default stage-wise).
+    pub convexification: ConvexificationChoice,
+    /// Transcription: intervals, control parameterization, integrator, parallelism.
+    pub transcription: TranscriptionOptions,
+    /// SQP options.
+    pub sqp: SqpOptions,
+    /// Samples per interval of the dense re-integration in the result (default 10 when 0).
+    pub dense_samples_per_interval: usize,
+}
+
+/// Transcribes and solves `problem` from `guess`, writing the SQP log to `log` if given.
+/// Fails only on bad input; a solver failure is a solution with that status.
+pub fn solve<M: OcpModel>(
+    problem: &OptimalControlProblem<M>,
+    guess: &InitialGuess,
+    options: &SolveOptions,
+    log: Option<&mut dyn Write>,
+) -> Result<OcpSolution, ProblemError> {
+    let mut transcription = Transcription::new(
+        &problem.model,
+        problem.bounds.clone(),
+        problem.final_time,
+        problem.scaling.clone(),
+        options.transcription.clone(),
+    )?;
+    let nodes = transcription
+        .guess_nodes(guess)
+        .map_err(|m| ProblemError::new("guess", m))?;
+    let x0 = transcription.pack(&nodes);
+    let mut sqp = Sqp::new(transcription.structure(), options.sqp.clone())
+        .map_err(|e| ProblemError::new(format!("solver.{}", e.field), e.message))?;
+    sqp = match options.convexification {
+        ConvexificationChoice::Stagewise { floor, fallback }
+            if transcription.stagewise_applicable() =>
+        {
+            sqp.with_convexification(Box::new(
+                transcription.stagewise_convexification(floor, fallback),
+            ))
+        }
+        ConvexificationChoice::Stagewise { floor, .. }
+        | ConvexificationChoice::BlockClipping { floor } => {
+            sqp.with_convexification(Box::new(BlockEigenClipping { floor }))
+        }
+    };
+    let result = match log {
+        Some(w) => sqp.solve_with_log(&mut transcription, &x0, w),
+        None => sqp.solve(&mut transcription, &x0),
+    }
+    .map_err(|e| ProblemError::new(format!("solver.{}", e.field), e.message))?;
+    let samples = if options.dense_samples_per_interval == 0 {
+        10
+    } else {
+        options.dense_samples_per_interval
+    };
+    Ok(transcription.solution(result, samples))
+}

@@ -1,0 +1,601 @@
+//! The multiple-shooting NLP: variables, constraints, exact Jacobian and Lagrangian Hessian,
+//! all in scaled units, evaluated interval by interval (in parallel when asked).
+
+use std::collections::HashMap;
+
+use ascent_ode::{integrate, DenseMatrix, IntegrationError, Method, StepSequence};
+use ascent_sqp::{EvalError, NlpStructure};
+use rayon::prelude::*;
+
+use crate::layout::Layout;
+use crate::model::OcpModel;
+use crate::point_function::PointFunction;
+use crate::problem::{
+    ControlParameterization, FinalTime, OcpBounds, ProblemError, Scaling, TranscriptionOptions,
+};
+use crate::shooting_interval::{ShootingInterval, MAX_CONTROLS};
+
+/// Physical values of every node, unpacked from the scaled NLP vector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeValues {
+    /// State at each node (N + 1 vectors).
+    pub states: Vec<Vec<f64>>,
+    /// Control applied at each node (N + 1 vectors; for piecewise-constant controls the
+    /// last node repeats q_{N-1}).
+    pub controls: Vec<Vec<f64>>,
+    /// Final-time copy of each node (all equal at a feasible point).
+    pub final_times: Vec<f64>,
+}
+
+/// The transcribed problem; implements [`Nlp`] for the SQP solver.
+pub struct Transcription<'a, M: OcpModel> {
+    pub(crate) model: &'a M,
+    pub(crate) layout: Layout,
+    pub(crate) bounds: OcpBounds,
+    pub(crate) final_time: FinalTime,
+    pub(crate) scaling: Scaling,
+    pub(crate) options: TranscriptionOptions,
+    /// Normalized node times tau_k = k / N.
+    pub(crate) tau: Vec<f64>,
+    /// Scale of each NLP variable.
+    pub(crate) variable_scale: Vec<f64>,
+    /// Scale of each constraint row.
+    pub(crate) constraint_scale: Vec<f64>,
+    jacobian_pattern: Vec<(usize, usize)>,
+    hessian_pattern: Vec<(usize, usize)>,
+    pub(crate) hessian_index: HashMap<(usize, usize), usize>,
+    pub(crate) cache: Cache,
+    /// Whether the Mayer term or a boundary constraint depends on x(0).
+    endpoint_uses_initial_state: bool,
+}
+
+#[derive(Default)]
+pub(crate) struct Cache {
+    pub x: Vec<f64>,
+    pub nodes: Option<NodeValues>,
+    /// Per interval: the frozen steps and the (augmented) end state.
+    pub ends: Option<Vec<(StepSequence, Vec<f64>)>>,
+    /// Per interval: the Jacobian of the augmented end state (nx_aug x nz).
+    pub jacobians: Option<Vec<DenseMatrix>>,
+}
+
+/// Mayer term and boundary constraints of `z = (x(0), x(tf), tf)`: output 0 is the Mayer
+/// term, outputs 1.. the boundary constraints.
+pub(crate) struct Endpoint<'a, M>(pub &'a M);
+
+impl<M: OcpModel> PointFunction for Endpoint<'_, M> {
+    fn outputs(&self) -> usize {
+        1 + self.0.boundary_dim()
+    }
+    fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
+        let nx = self.0.state_dim();
+        let (x0, rest) = z.split_at(nx);
+        let (xf, tf) = rest.split_at(nx);
+        out[0] = self.0.mayer_cost(x0, xf, tf[0]);
+        self.0.boundary_constraints(x0, xf, tf[0], &mut out[1..]);
+    }
+}
+
+/// Path constraints at a node of normalized time `tau`: `z = (x, u, tf)`.
+pub(crate) struct PathAtNode<'a, M> {
+    pub model: &'a M,
+    pub tau: f64,
+}
+
+impl<M: OcpModel> PointFunction for PathAtNode<'_, M> {
+    fn outputs(&self) -> usize {
+        self.model.path_dim()
+    }
+    fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
+        let nx = self.model.state_dim();
+        let nu = self.model.control_dim();
+        let tf = z[nx + nu];
+        self.model
+            .path_constraints(tf * self.tau, &z[..nx], &z[nx..nx + nu], out);
+    }
+}
+
+pub(crate) fn eval_error(k: usize, e: IntegrationError) -> EvalError {
+    EvalError::new(format!("shooting interval {k}: {e}"))
+}
+
+impl<'a, M: OcpModel> Transcription<'a, M> {
+    /// Transcribes the problem; fails with the offending field when the data are inconsistent.
+    pub fn new(
+        model: &'a M,
+        bounds: OcpBounds,
+        final_time: FinalTime,
+        scaling: Scaling,
+        options: TranscriptionOptions,
+    ) -> Result<Self, ProblemError> {
+        let (nx, nu) = (model.state_dim(), model.control_dim());
+        let (npath, nboundary) = (model.path_dim(), model.boundary_dim());
+        crate::problem::validate(
+            (nx, nu, npath, nboundary),
+            &bounds,
+            &final_time,
+            &scaling,
+            &options,
+        )?;
+        if nu > MAX_CONTROLS {
+            return Err(ProblemError::new(
+                "model.controls",
+                format!("{nu} controls; at most {MAX_CONTROLS} are supported"),
+            ));
+        }
+        let n = options.intervals;
+        let layout = Layout::new(
+            n,
+            nx,
+            nu,
+            options.controls,
+            final_time.is_free(),
+            npath,
+            nboundary,
+        );
+        let tau = (0..=n).map(|k| k as f64 / n as f64).collect();
+        let mut t = Self {
+            model,
+            layout,
+            bounds,
+            final_time,
+            scaling,
+            options,
+            tau,
+            variable_scale: Vec::new(),
+            constraint_scale: Vec::new(),
+            jacobian_pattern: Vec::new(),
+            hessian_pattern: Vec::new(),
+            hessian_index: HashMap::new(),
+            cache: Cache::default(),
+            endpoint_uses_initial_state: true,
+        };
+        t.endpoint_uses_initial_state = t.detect_initial_state_dependence();
+        t.variable_scale = t.build_variable_scale();
+        t.constraint_scale = t.build_constraint_scale();
+        t.jacobian_pattern = t.build_jacobian_pattern();
+        t.build_hessian_pattern();
+        Ok(t)
+    }
+
+    /// Probes the endpoint function's derivatives with respect to x(0) at two points; any
+    /// nonzero or non-finite derivative keeps x(0) as an input.
+    fn detect_initial_state_dependence(&self) -> bool {
+        let nx = self.layout.nx;
+        let endpoint = Endpoint(self.model);
+        for probe in [0.0, 1.0] {
+            let mut z: Vec<f64> = (0..2 * nx)
+                .map(|i| 1.0 + 0.1 * i as f64 + 0.37 * probe)
+                .collect();
+            z.push(self.final_time.guess());
+            let (values, jac) = crate::point_function::values_and_jacobian(&endpoint, &z);
+            if values.iter().any(|v| !v.is_finite()) {
+                return true;
+            }
+            for i in 0..jac.rows {
+                if (0..nx).any(|j| jac.get(i, j) != 0.0 || !jac.get(i, j).is_finite()) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// True when every Hessian pattern entry lies inside one node block and controls are
+    /// piecewise constant: the stage-wise convexification applies.
+    pub fn stagewise_applicable(&self) -> bool {
+        let l = &self.layout;
+        if l.controls != ControlParameterization::PiecewiseConstant {
+            return false;
+        }
+        let mut block_of = vec![0; l.variables()];
+        for k in 0..=l.intervals {
+            for v in l.block(k) {
+                block_of[v] = k;
+            }
+        }
+        self.hessian_pattern
+            .iter()
+            .all(|&(r, c)| block_of[r] == block_of[c])
+    }
+
+    /// The stage-wise convexification for this transcription (see
+    /// [`StagewiseConvexification`](crate::StagewiseConvexification)).
+    pub fn stagewise_convexification(
+        &self,
+        floor: f64,
+        fallback: crate::StageFallback,
+    ) -> crate::StagewiseConvexification {
+        let l = &self.layout;
+        let states = (0..=l.intervals)
+            .map(|k| l.state(k).chain(l.time(k)).collect())
+            .collect();
+        let controls = (0..=l.intervals).map(|k| l.control(k).collect()).collect();
+        let rows = (0..l.intervals)
+            .map(|k| l.continuity_rows(k).collect())
+            .collect();
+        crate::StagewiseConvexification::new(
+            floor,
+            fallback,
+            states,
+            controls,
+            rows,
+            &self.jacobian_pattern,
+        )
+    }
+
+    fn build_variable_scale(&self) -> Vec<f64> {
+        let l = &self.layout;
+        let mut s = vec![1.0; l.variables()];
+        for k in 0..=l.intervals {
+            for (i, v) in l.state(k).enumerate() {
+                s[v] = self.scaling.state[i];
+            }
+            for (i, v) in l.control(k).enumerate() {
+                s[v] = self.scaling.control[i];
+            }
+            if let Some(v) = l.time(k) {
+                s[v] = self.scaling.time;
+            }
+        }
+        s
+    }
+
+    fn build_constraint_scale(&self) -> Vec<f64> {
+        let l = &self.layout;
+        let mut s = vec![1.0; l.constraints()];
+        for k in 0..l.intervals {
+            for (i, r) in l.continuity_rows(k).enumerate() {
+                s[r] = self.scaling.state[i];
+            }
+            if let Some(r) = l.chain_row(k) {
+                s[r] = self.scaling.time;
+            }
+        }
+        for k in 0..l.path_nodes() {
+            for (i, r) in l.path_rows(k).enumerate() {
+                s[r] = self.scaling.path[i];
+            }
+        }
+        for (i, r) in l.boundary_rows().enumerate() {
+            s[r] = self.scaling.boundary[i];
+        }
+        s
+    }
+
+    /// Variables of the path constraints at node k: (x_k, u_k, tf) with `None` for a fixed tf.
+    pub(crate) fn path_inputs(&self, k: usize) -> Vec<Option<usize>> {
+        let l = &self.layout;
+        let mut v: Vec<Option<usize>> = l.state(k).map(Some).collect();
+        v.extend(l.control(l.control_node(k)).map(Some));
+        v.push(l.time(k));
+        v
+    }
+
+    /// Variables of the endpoint function: (x_0, x_N, tf); x_0 is left out (None) when the
+    /// Mayer term and boundary constraints do not depend on it.
+    pub(crate) fn endpoint_inputs(&self) -> Vec<Option<usize>> {
+        let l = &self.layout;
+        let mut v: Vec<Option<usize>> = if self.endpoint_uses_initial_state {
+            l.state(0).map(Some).collect()
+        } else {
+            vec![None; l.nx]
+        };
+        v.extend(l.state(l.intervals).map(Some));
+        v.push(l.time(l.intervals));
+        v
+    }
+
+    /// Calls `entry(row, variable)` for every Jacobian entry, in pattern order.
+    fn for_each_jacobian_entry(&self, mut entry: impl FnMut(usize, usize)) {
+        let l = &self.layout;
+        for k in 0..l.intervals {
+            let inputs = l.interval_inputs(k);
+            for (i, r) in l.continuity_rows(k).enumerate() {
+                for v in inputs.iter().flatten() {
+                    entry(r, *v);
+                }
+                entry(r, l.state(k + 1).start + i);
+            }
+            if let Some(r) = l.chain_row(k) {
+                entry(r, l.time(k).unwrap());
+                entry(r, l.time(k + 1).unwrap());
+            }
+        }
+        for k in 0..l.path_nodes() {
+            let inputs = self.path_inputs(k);
+            for r in l.path_rows(k) {
+                for v in inputs.iter().flatten() {
+                    entry(r, *v);
+                }
+            }
+        }
+        let inputs = self.endpoint_inputs();
+        for r in l.boundary_rows() {
+            for v in inputs.iter().flatten() {
+                entry(r, *v);
+            }
+        }
+    }
+
+    fn build_jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut p = Vec::new();
+        self.for_each_jacobian_entry(|r, c| p.push((r, c)));
+        p
+    }
+
+    /// Every group of variables whose Hessian block is dense: intervals, path nodes, endpoint.
+    pub(crate) fn hessian_sources(&self) -> Vec<Vec<Option<usize>>> {
+        let l = &self.layout;
+        let mut sources: Vec<Vec<Option<usize>>> =
+            (0..l.intervals).map(|k| l.interval_inputs(k)).collect();
+        if l.npath > 0 {
+            sources.extend((0..l.path_nodes()).map(|k| self.path_inputs(k)));
+        }
+        sources.push(self.endpoint_inputs());
+        sources
+    }
+
+    fn build_hessian_pattern(&mut self) {
+        let mut index = HashMap::new();
+        let mut pattern = Vec::new();
+        for inputs in self.hessian_sources() {
+            let vars: Vec<usize> = inputs.iter().flatten().copied().collect();
+            for (a, &va) in vars.iter().enumerate() {
+                for &vb in &vars[a..] {
+                    let key = (va.min(vb), va.max(vb));
+                    index.entry(key).or_insert_with(|| {
+                        pattern.push(key);
+                        pattern.len() - 1
+                    });
+                }
+            }
+        }
+        self.hessian_pattern = pattern;
+        self.hessian_index = index;
+    }
+
+    /// The NLP structure for [`ascent_sqp::Sqp::new`]: scaled bounds, patterns, one variable
+    /// block per node.
+    pub fn structure(&self) -> NlpStructure {
+        let l = &self.layout;
+        let n = l.variables();
+        let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
+        for k in 0..=l.intervals {
+            let mut b = self.bounds.state.clone();
+            if k == 0 {
+                b = b.intersect(&self.bounds.initial_state);
+            }
+            if k == l.intervals {
+                b = b.intersect(&self.bounds.final_state);
+            }
+            for (i, v) in l.state(k).enumerate() {
+                lo[v] = b.lower[i];
+                hi[v] = b.upper[i];
+            }
+            for (i, v) in l.control(k).enumerate() {
+                lo[v] = self.bounds.control.lower[i];
+                hi[v] = self.bounds.control.upper[i];
+            }
+            if let (Some(v), FinalTime::Free { lower, upper, .. }) = (l.time(k), self.final_time) {
+                lo[v] = lower;
+                hi[v] = upper;
+            }
+        }
+        for v in 0..n {
+            lo[v] /= self.variable_scale[v];
+            hi[v] /= self.variable_scale[v];
+        }
+        let m = l.constraints();
+        let (mut clo, mut chi) = (vec![0.0; m], vec![0.0; m]);
+        for k in 0..l.path_nodes() {
+            for (i, r) in l.path_rows(k).enumerate() {
+                clo[r] = self.bounds.path.lower[i] / self.constraint_scale[r];
+                chi[r] = self.bounds.path.upper[i] / self.constraint_scale[r];
+            }
+        }
+        for (i, r) in l.boundary_rows().enumerate() {
+            clo[r] = self.bounds.boundary.lower[i] / self.constraint_scale[r];
+            chi[r] = self.bounds.boundary.upper[i] / self.constraint_scale[r];
+        }
+        NlpStructure {
+            variables: n,
+            variable_lower: lo,
+            variable_upper: hi,
+            constraint_lower: clo,
+            constraint_upper: chi,
+            jacobian_pattern: self.jacobian_pattern.clone(),
+            hessian_pattern: self.hessian_pattern.clone(),
+            variable_blocks: (0..=l.intervals).map(|k| l.block(k)).collect(),
+        }
+    }
+
+    /// Physical node values of the scaled NLP vector `x`.
+    pub fn unpack(&self, x: &[f64]) -> NodeValues {
+        let l = &self.layout;
+        let phys = |v: usize| x[v] * self.variable_scale[v];
+        let states = (0..=l.intervals)
+            .map(|k| l.state(k).map(phys).collect())
+            .collect();
+        let controls = (0..=l.intervals)
+            .map(|k| l.control(l.control_node(k)).map(phys).collect())
+            .collect();
+        let final_times = (0..=l.intervals)
+            .map(|k| l.time(k).map_or(self.final_time.guess(), phys))
+            .collect();
+        NodeValues {
+            states,
+            controls,
+            final_times,
+        }
+    }
+
+    /// Scaled NLP vector of physical node values (controls of node N ignored when
+    /// piecewise constant; final time from `final_times[k]`).
+    pub fn pack(&self, nodes: &NodeValues) -> Vec<f64> {
+        let l = &self.layout;
+        let mut x = vec![0.0; l.variables()];
+        for k in 0..=l.intervals {
+            for (i, v) in l.state(k).enumerate() {
+                x[v] = nodes.states[k][i] / self.variable_scale[v];
+            }
+            for (i, v) in l.control(k).enumerate() {
+                x[v] = nodes.controls[k][i] / self.variable_scale[v];
+            }
+            if let Some(v) = l.time(k) {
+                x[v] = nodes.final_times[k] / self.variable_scale[v];
+            }
+        }
+        x
+    }
+
+    pub(crate) fn interval_system(&self, k: usize) -> ShootingInterval<'_, M> {
+        ShootingInterval {
+            model: self.model,
+            tau_start: self.tau[k],
+            tau_length: self.tau[k + 1] - self.tau[k],
+            piecewise_linear: self.options.controls == ControlParameterization::PiecewiseLinear,
+        }
+    }
+
+    /// Augmented initial state (x_k, 0 for the quadrature) and parameters (q, [q+], tf).
+    pub(crate) fn interval_point(&self, nodes: &NodeValues, k: usize) -> (Vec<f64>, Vec<f64>) {
+        let mut x0 = nodes.states[k].clone();
+        if self.model.has_running_cost() {
+            x0.push(0.0);
+        }
+        let mut p = nodes.controls[k].clone();
+        if self.options.controls == ControlParameterization::PiecewiseLinear {
+            p.extend_from_slice(&nodes.controls[k + 1]);
+        }
+        p.push(nodes.final_times[k]);
+        (x0, p)
+    }
+
+    /// Runs `f` on every interval, in parallel when the options say so; the results (and
+    /// the first error, by interval index) are the same either way.
+    pub(crate) fn map_intervals<R: Send>(
+        &self,
+        f: impl Fn(usize) -> Result<R, EvalError> + Sync + Send,
+    ) -> Result<Vec<R>, EvalError> {
+        let n = self.layout.intervals;
+        let results: Vec<Result<R, EvalError>> = if self.options.parallel {
+            (0..n).into_par_iter().map(&f).collect()
+        } else {
+            (0..n).map(&f).collect()
+        };
+        results.into_iter().collect()
+    }
+
+    fn refresh(&mut self, x: &[f64]) {
+        if self.cache.x != x {
+            self.cache = Cache {
+                x: x.to_vec(),
+                nodes: Some(self.unpack(x)),
+                ..Cache::default()
+            };
+        }
+    }
+
+    pub(crate) fn ensure_values(&mut self, x: &[f64]) -> Result<(), EvalError> {
+        self.refresh(x);
+        if self.cache.ends.is_some() {
+            return Ok(());
+        }
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let method = self.options.integrator;
+        let ends = self.map_intervals(|k| {
+            let system = self.interval_system(k);
+            let (x0, p) = self.interval_point(nodes, k);
+            match method {
+                Method::Rk4 { steps } => {
+                    let seq = StepSequence::uniform(method.tableau(), steps.max(1));
+                    let end = seq
+                        .propagate(&system, 0.0, 1.0, &x0, &p)
+                        .map_err(|e| eval_error(k, e))?;
+                    Ok((seq, end))
+                }
+                _ => {
+                    let out = integrate(&system, &method, 0.0, 1.0, &x0, &p)
+                        .map_err(|e| eval_error(k, e))?;
+                    Ok((out.steps, out.x_end))
+                }
+            }
+        })?;
+        self.cache.ends = Some(ends);
+        Ok(())
+    }
+
+    pub(crate) fn ensure_jacobians(&mut self, x: &[f64]) -> Result<(), EvalError> {
+        self.ensure_values(x)?;
+        if self.cache.jacobians.is_some() {
+            return Ok(());
+        }
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let ends = self.cache.ends.as_ref().unwrap();
+        let jacobians = self.map_intervals(|k| {
+            let system = self.interval_system(k);
+            let (x0, p) = self.interval_point(nodes, k);
+            let s = ends[k]
+                .0
+                .first_order(&system, 0.0, 1.0, &x0, &p)
+                .map_err(|e| eval_error(k, e))?;
+            Ok(s.jacobian)
+        })?;
+        self.cache.jacobians = Some(jacobians);
+        Ok(())
+    }
+
+    /// Interval Jacobian column of input `a` of `interval_inputs` (skipping the quadrature's
+    /// initial value and the length column).
+    pub(crate) fn interval_column(&self, a: usize) -> usize {
+        let nx = self.layout.nx;
+        let quad = usize::from(self.model.has_running_cost());
+        if a < nx {
+            a
+        } else {
+            a + quad
+        }
+    }
+
+    pub(crate) fn endpoint_point(&self, nodes: &NodeValues) -> Vec<f64> {
+        let n = self.layout.intervals;
+        let mut z = nodes.states[0].clone();
+        z.extend_from_slice(&nodes.states[n]);
+        z.push(nodes.final_times[n]);
+        z
+    }
+
+    pub(crate) fn path_point(&self, nodes: &NodeValues, k: usize) -> Vec<f64> {
+        let mut z = nodes.states[k].clone();
+        z.extend_from_slice(&nodes.controls[k]);
+        z.push(nodes.final_times[k]);
+        z
+    }
+
+    /// The unscaled objective at the cached point (values must be current).
+    pub(crate) fn physical_objective(&self) -> f64 {
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let mut out = vec![0.0; 1 + self.layout.nboundary];
+        Endpoint(self.model).eval(&self.endpoint_point(nodes), &mut out);
+        let mut f = out[0];
+        if self.model.has_running_cost() {
+            let nx = self.layout.nx;
+            f += self
+                .cache
+                .ends
+                .as_ref()
+                .unwrap()
+                .iter()
+                .map(|(_, e)| e[nx])
+                .sum::<f64>();
+        }
+        f
+    }
+
+    /// The physical objective (Mayer plus integral) at the scaled point `x`.
+    pub fn objective_value(&mut self, x: &[f64]) -> Result<f64, EvalError> {
+        self.ensure_values(x)?;
+        Ok(self.physical_objective())
+    }
+}

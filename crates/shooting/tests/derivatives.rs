@@ -1,0 +1,189 @@
+//! The transcription's gradient, Jacobian and Lagrangian Hessian against central differences
+//! of its own values, with every feature on: running cost, Mayer term, path and boundary
+//! constraints, free final time, time-dependent dynamics, both control parameterizations.
+
+use ascent_ode::{RhsError, Scalar};
+use ascent_shooting::{
+    Bounds, ControlParameterization, FinalTime, OcpBounds, OcpModel, Scaling, Transcription,
+    TranscriptionOptions,
+};
+use ascent_sqp::Nlp;
+
+struct Everything;
+
+impl OcpModel for Everything {
+    fn state_dim(&self) -> usize {
+        3
+    }
+    fn control_dim(&self) -> usize {
+        2
+    }
+    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+        dx[0] = x[1] * u[0].cos() + t * 0.1;
+        dx[1] = -x[0] * x[2] + u[1] * u[0].sin();
+        dx[2] = (x[0] * 0.3).exp() * u[1] - x[2] * x[2];
+        Ok(())
+    }
+    fn has_running_cost(&self) -> bool {
+        true
+    }
+    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D]) -> D {
+        u[1] * u[1] + x[0] * x[1] * 0.5 + t * x[2] * 0.1
+    }
+    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D) -> D {
+        xf[0] * xf[0] - x0[1] * xf[2] + tf * tf * 0.3
+    }
+    fn path_dim(&self) -> usize {
+        1
+    }
+    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], out: &mut [D]) {
+        out[0] = x[0] * u[1] + (x[1] * t).sin();
+    }
+    fn boundary_dim(&self) -> usize {
+        1
+    }
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, out: &mut [D]) {
+        out[0] = xf[1] * xf[2] - x0[0] * tf;
+    }
+}
+
+fn transcription(controls: ControlParameterization) -> Transcription<'static, Everything> {
+    let inf = f64::INFINITY;
+    Transcription::new(
+        &Everything,
+        OcpBounds {
+            initial_state: Bounds::free(3),
+            final_state: Bounds::free(3),
+            state: Bounds::free(3),
+            control: Bounds::free(2),
+            path: Bounds::new(&[-inf], &[1.0]),
+            boundary: Bounds::fixed(&[0.0]),
+        },
+        FinalTime::Free {
+            lower: 0.1,
+            upper: 10.0,
+            guess: 1.5,
+        },
+        Scaling {
+            state: vec![2.0, 0.5, 1.0],
+            control: vec![1.0, 3.0],
+            time: 2.0,
+            objective: 4.0,
+            path: vec![2.0],
+            boundary: vec![0.5],
+        },
+        TranscriptionOptions {
+            intervals: 4,
+            controls,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+fn point(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 0.3 + 0.4 * ((i as f64) * 1.7).sin())
+        .collect()
+}
+
+fn check(controls: ControlParameterization) {
+    let mut t = transcription(controls);
+    let st = t.structure();
+    let n = st.variables;
+    let m = st.constraints();
+    let mut x = point(n);
+    for k in 0..=4 {
+        // keep the final-time copies near 1.5 / scale
+        let _ = k;
+    }
+    for (j, v) in x.iter_mut().enumerate() {
+        if st.variable_lower[j] > 0.0 {
+            *v = st.variable_lower[j] + 0.5;
+        }
+    }
+    let mut g = vec![0.0; n];
+    t.gradient(&x, &mut g).unwrap();
+    let mut jac = vec![0.0; st.jacobian_pattern.len()];
+    t.jacobian_values(&x, &mut jac).unwrap();
+    let mut dense_jac = vec![vec![0.0; n]; m];
+    for (k, &(r, c)) in st.jacobian_pattern.iter().enumerate() {
+        dense_jac[r][c] += jac[k];
+    }
+    let h = 1e-6;
+    for j in 0..n {
+        let mut xp = x.clone();
+        let mut xm = x.clone();
+        xp[j] += h;
+        xm[j] -= h;
+        let fd = (t.objective(&xp).unwrap() - t.objective(&xm).unwrap()) / (2.0 * h);
+        assert!(
+            (fd - g[j]).abs() < 1e-7 * (1.0 + g[j].abs()),
+            "df/dx{j}: {} vs {fd}",
+            g[j]
+        );
+        let (mut cp, mut cm) = (vec![0.0; m], vec![0.0; m]);
+        t.constraints(&xp, &mut cp).unwrap();
+        t.constraints(&xm, &mut cm).unwrap();
+        for r in 0..m {
+            let fd = (cp[r] - cm[r]) / (2.0 * h);
+            let e = dense_jac[r][j];
+            assert!(
+                (fd - e).abs() < 1e-7 * (1.0 + e.abs()),
+                "dc{r}/dx{j}: {e} vs {fd}"
+            );
+        }
+    }
+    // Hessian of sigma f + lambda' c against differences of the exact Lagrangian gradient.
+    let sigma = 0.7;
+    let lambda: Vec<f64> = (0..m).map(|i| 0.5 - 0.13 * i as f64).collect();
+    let mut hv = vec![0.0; st.hessian_pattern.len()];
+    t.lagrangian_hessian_values(&x, sigma, &lambda, &mut hv)
+        .unwrap();
+    let mut hd = vec![vec![0.0; n]; n];
+    for (k, &(r, c)) in st.hessian_pattern.iter().enumerate() {
+        assert!(r <= c);
+        hd[r][c] += hv[k];
+        if r != c {
+            hd[c][r] += hv[k];
+        }
+    }
+    let lagrangian_gradient = |t: &mut Transcription<'static, Everything>, x: &[f64]| {
+        let mut g = vec![0.0; n];
+        t.gradient(x, &mut g).unwrap();
+        let mut jac = vec![0.0; st.jacobian_pattern.len()];
+        t.jacobian_values(x, &mut jac).unwrap();
+        let mut out: Vec<f64> = g.iter().map(|v| sigma * v).collect();
+        for (k, &(r, c)) in st.jacobian_pattern.iter().enumerate() {
+            out[c] += lambda[r] * jac[k];
+        }
+        out
+    };
+    let h = 1e-5;
+    for j in 0..n {
+        let mut xp = x.clone();
+        let mut xm = x.clone();
+        xp[j] += h;
+        xm[j] -= h;
+        let gp = lagrangian_gradient(&mut t, &xp);
+        let gm = lagrangian_gradient(&mut t, &xm);
+        for i in 0..n {
+            let fd = (gp[i] - gm[i]) / (2.0 * h);
+            let e = hd[i][j];
+            assert!(
+                (fd - e).abs() < 1e-6 * (1.0 + e.abs()),
+                "H[{i}][{j}] = {e} vs {fd}"
+            );
+        }
+    }
+}
+
+#[test]
+fn piecewise_constant_derivatives_match_central_differences() {
+    check(ControlParameterization::PiecewiseConstant);
+}
+
+#[test]
+fn piecewise_linear_derivatives_match_central_differences() {
+    check(ControlParameterization::PiecewiseLinear);
+}

@@ -76,6 +76,17 @@ fn check_finite(values: &[f64], t_end: f64, x_end: &[f64]) -> Result<(), Integra
     ))
 }
 
+fn check_selection(selected: &[bool], nz: usize) -> Result<(), IntegrationError> {
+    if selected.len() == nz {
+        Ok(())
+    } else {
+        Err(IntegrationError::invalid(format!(
+            "selection has {} entries, expected nx + np + 1 = {nz}",
+            selected.len()
+        )))
+    }
+}
+
 impl StepSequence {
     /// End state and Jacobian with respect to `(x0, p, length)`, one `Dual64` pass per column.
     pub fn first_order<S: OdeSystem>(
@@ -86,20 +97,39 @@ impl StepSequence {
         x0: &[f64],
         p: &[f64],
     ) -> Result<FirstOrderSensitivity, IntegrationError> {
+        let all = vec![true; x0.len() + p.len() + 1];
+        self.first_order_selected(system, t0, length, x0, p, &all)
+    }
+
+    /// Like [`first_order`](Self::first_order), differentiating only the inputs whose entry
+    /// in `selected` (length `nz`) is true; the other Jacobian columns are zero. Saves one
+    /// pass per input left out (a fixed interval length, a quadrature's zero start value).
+    pub fn first_order_selected<S: OdeSystem>(
+        &self,
+        system: &S,
+        t0: f64,
+        length: f64,
+        x0: &[f64],
+        p: &[f64],
+        selected: &[bool],
+    ) -> Result<FirstOrderSensitivity, IntegrationError> {
         check_inputs(system, t0, length, x0, p)?;
         let nx = x0.len();
         let nz = nx + p.len() + 1;
+        check_selection(selected, nz)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
-        let mut x_end = x0.to_vec();
-        for j in 0..nz {
-            let (xs, ps, len) = seeded(x0, p, length, |i, v| {
-                Dual64::new(v, if i == j { 1.0 } else { 0.0 })
-            });
+        let mut x_end = Vec::new();
+        for j in (0..nz).filter(|&j| selected[j]) {
+            let (xs, ps, len) =
+                seeded(x0, p, length, |i, v| Dual64::new(v, if i == j { 1.0 } else { 0.0 }));
             let end = self.propagate(system, t0, len, &xs, &ps)?;
             for (i, e) in end.iter().enumerate() {
                 jacobian.set(i, j, e.eps);
-                x_end[i] = e.re;
             }
+            x_end = end.iter().map(|e| e.re).collect();
+        }
+        if x_end.is_empty() {
+            x_end = self.propagate(system, t0, length, x0, p)?;
         }
         check_finite(&jacobian.data, t0 + length, &x_end)?;
         Ok(FirstOrderSensitivity { x_end, jacobian })
@@ -116,6 +146,23 @@ impl StepSequence {
         p: &[f64],
         weights: &[f64],
     ) -> Result<SecondOrderSensitivity, IntegrationError> {
+        let all = vec![true; x0.len() + p.len() + 1];
+        self.second_order_selected(system, t0, length, x0, p, weights, &all)
+    }
+
+    /// Like [`second_order`](Self::second_order), differentiating only the selected inputs
+    /// (rows and columns of the others are zero): `m (m + 1)/2` passes for `m` selected.
+    #[allow(clippy::too_many_arguments)]
+    pub fn second_order_selected<S: OdeSystem>(
+        &self,
+        system: &S,
+        t0: f64,
+        length: f64,
+        x0: &[f64],
+        p: &[f64],
+        weights: &[f64],
+        selected: &[bool],
+    ) -> Result<SecondOrderSensitivity, IntegrationError> {
         check_inputs(system, t0, length, x0, p)?;
         let nx = x0.len();
         if weights.len() != nx {
@@ -125,11 +172,13 @@ impl StepSequence {
             )));
         }
         let nz = nx + p.len() + 1;
+        check_selection(selected, nz)?;
+        let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut hessian = DenseMatrix::zeros(nz, nz);
-        let mut x_end = x0.to_vec();
-        for a in 0..nz {
-            for b in a..nz {
+        let mut x_end = Vec::new();
+        for (ia, &a) in inputs.iter().enumerate() {
+            for &b in &inputs[ia..] {
                 let (xs, ps, len) = seeded(x0, p, length, |i, v| {
                     let e1 = if i == a { 1.0 } else { 0.0 };
                     let e2 = if i == b { 1.0 } else { 0.0 };
@@ -141,12 +190,15 @@ impl StepSequence {
                     h += weights[k] * e.eps1eps2;
                     if a == b {
                         jacobian.set(k, a, e.eps1);
-                        x_end[k] = e.re;
                     }
                 }
+                x_end = end.iter().map(|e| e.re).collect();
                 hessian.set(a, b, h);
                 hessian.set(b, a, h);
             }
+        }
+        if x_end.is_empty() {
+            x_end = self.propagate(system, t0, length, x0, p)?;
         }
         check_finite(&jacobian.data, t0 + length, &x_end)?;
         check_finite(&hessian.data, t0 + length, &x_end)?;

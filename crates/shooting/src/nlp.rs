@@ -193,7 +193,7 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             }
             let s = ends[k]
                 .0
-                .second_order(&system, 0.0, 1.0, &x0, &p, &w)
+                .second_order_selected(&system, 0.0, 1.0, &x0, &p, &w, &self.interval_selection(k))
                 .map_err(|e| eval_error(k, e))?;
             Ok(s.weighted_hessian)
         })?;

@@ -538,12 +538,25 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             let (x0, p) = self.interval_point(nodes, k);
             let s = ends[k]
                 .0
-                .first_order(&system, 0.0, 1.0, &x0, &p)
+                .first_order_selected(&system, 0.0, 1.0, &x0, &p, &self.interval_selection(k))
                 .map_err(|e| eval_error(k, e))?;
             Ok(s.jacobian)
         })?;
         self.cache.jacobians = Some(jacobians);
         Ok(())
+    }
+
+    /// Which sensitivity columns of interval k are needed: the node state, the controls and a
+    /// free final time (not the quadrature's zero start value, a fixed final time or the
+    /// normalized interval length).
+    pub(crate) fn interval_selection(&self, k: usize) -> Vec<bool> {
+        let inputs = self.layout.interval_inputs(k);
+        let quad = usize::from(self.model.has_running_cost());
+        let mut selected = vec![false; inputs.len() + quad + 1];
+        for (a, v) in inputs.iter().enumerate() {
+            selected[self.interval_column(a)] = v.is_some();
+        }
+        selected
     }
 
     /// Interval Jacobian column of input `a` of `interval_inputs` (skipping the quadrature's

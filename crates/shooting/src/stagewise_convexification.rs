@@ -19,7 +19,9 @@
 //!
 //! The added terms telescope along the dynamics, so where every `R` is already positive
 //! definite the convex QP has exactly the solution of the exact-Hessian QP (full Newton steps
-//! survive). Stage 0 keeps the PSD part of `P_0` (it only acts on the initial-state
+//! survive). States fixed by equal bounds (terminal conditions) get extra curvature, which
+//! leaves the QP solution unchanged but lets the recursion see that directions violating
+//! them are not free. Stage 0 keeps the PSD part of `P_0` (it only acts on the initial-state
 //! directions, fixed in most problems). The recursion needs a block-diagonal Hessian with one
 //! block per node and piecewise-constant controls; otherwise the solver falls back to
 //! per-block eigenvalue clipping.
@@ -34,6 +36,8 @@ use nalgebra::{DMatrix, SymmetricEigen};
 struct Stage {
     /// State variables: s_k then T_k (free final time).
     states: Vec<usize>,
+    /// Local indices (into `states`) of states fixed by equal bounds.
+    fixed: Vec<usize>,
     /// Control variables q_k (empty at the last node).
     controls: Vec<usize>,
 }
@@ -70,6 +74,7 @@ impl StagewiseConvexification {
     pub(crate) fn new(
         floor: f64,
         fallback: StageFallback,
+        fixed_variables: &[bool],
         stage_states: Vec<Vec<usize>>,
         stage_controls: Vec<Vec<usize>>,
         continuity_rows: Vec<Vec<usize>>,
@@ -78,7 +83,13 @@ impl StagewiseConvexification {
         let stages = stage_states
             .into_iter()
             .zip(stage_controls)
-            .map(|(states, controls)| Stage { states, controls })
+            .map(|(states, controls): (Vec<usize>, Vec<usize>)| Stage {
+                fixed: (0..states.len())
+                    .filter(|&i| fixed_variables[states[i]])
+                    .collect(),
+                states,
+                controls,
+            })
             .collect();
         let mut jacobian_position = HashMap::new();
         for (k, &rc) in jacobian_pattern.iter().enumerate() {
@@ -94,7 +105,19 @@ impl StagewiseConvexification {
         }
     }
 
+    /// The stage-k Hessian block plus `FIXED_STATE_CURVATURE` (relative to the block's largest
+    /// entry, at least 1) on the states fixed by equal bounds: those variables cannot move,
+    /// so the QP solution is unchanged, and the recursion sees the terminal conditions.
     fn stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
+        let mut m = self.raw_stage_matrix(k, h);
+        let scale = m.amax().max(1.0);
+        for &i in &self.stages[k].fixed {
+            m[(i, i)] += FIXED_STATE_CURVATURE * scale;
+        }
+        m
+    }
+
+    fn raw_stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
         let st = &self.stages[k];
         let vars: Vec<usize> = st.states.iter().chain(&st.controls).copied().collect();
         let n = vars.len();
@@ -146,6 +169,12 @@ impl StagewiseConvexification {
         m
     }
 }
+
+/// Curvature added on states fixed by equal bounds (terminal conditions, a fixed initial
+/// state), relative to the stage block's largest entry (at least 1). Measured on the SSTO
+/// minimum-fuel problem (N = 50): 0 -> no convergence in 200 iterations, 1 -> 33 iterations,
+/// 10 -> none in 100, 100 -> 63 (another local optimum).
+const FIXED_STATE_CURVATURE: f64 = 1.0;
 
 /// Relative size of the smallest eigenvalue a mirrored reduced Hessian gets, against its
 /// largest one: keeps `R^-1` (and so the cost-to-go) bounded when `R` is indefinite.

@@ -214,9 +214,17 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let rows = (0..l.intervals)
             .map(|k| l.continuity_rows(k).collect())
             .collect();
+        let st = self.structure();
+        let fixed: Vec<bool> = st
+            .variable_lower
+            .iter()
+            .zip(&st.variable_upper)
+            .map(|(lo, hi)| lo == hi)
+            .collect();
         crate::StagewiseConvexification::new(
             floor,
             fallback,
+            &fixed,
             states,
             controls,
             rows,

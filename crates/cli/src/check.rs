@@ -1,0 +1,80 @@
+//! `ascent check PROBLEM.json`: validate a problem file and print its dimensions.
+
+use std::path::Path;
+
+use ascent_problem::load_problem;
+use ascent_shooting::{describe_guess, FinalTime, OcpModel};
+
+use crate::exit_code::{BAD_INPUT, SUCCESS};
+
+/// Runs the check; prints the dimensions on stdout, or one error on stderr.
+pub fn run(path: &Path) -> u8 {
+    let p = match load_problem(path) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return BAD_INPUT;
+        }
+    };
+    let m = &p.problem.model;
+    let names = |v: &[ascent_problem::NamedUnit]| {
+        v.iter()
+            .map(|s| format!("{} [{}]", s.name, s.unit))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let t = &p.options.transcription;
+    println!("{}: valid", p.name);
+    println!("  states:      {} ({})", m.state_dim(), names(&p.states));
+    println!(
+        "  controls:    {} ({})",
+        m.control_dim(),
+        names(&p.controls)
+    );
+    println!("  definitions: {}", p.definitions.len());
+    println!("  tables:      {} 1-D, {} 2-D", p.tables.0, p.tables.1);
+    println!("  path constraints:     {}", m.path_dim());
+    println!("  boundary constraints: {}", m.boundary_dim());
+    println!(
+        "  objective:   {} ({})",
+        p.sense.as_str(),
+        if m.has_running_cost() {
+            "with integral term"
+        } else {
+            "endpoint terms only"
+        }
+    );
+    match p.problem.final_time {
+        FinalTime::Fixed(tf) => println!("  final time:  fixed {tf}"),
+        FinalTime::Free {
+            lower,
+            upper,
+            guess,
+        } => {
+            println!("  final time:  free in [{lower}, {upper}], guess {guess}")
+        }
+    }
+    println!(
+        "  transcription: {} intervals, {:?} controls, {:?}",
+        t.intervals, t.controls, t.integrator
+    );
+    println!("  guess:       {}", describe_guess(&p.guess));
+    let nx = m.state_dim();
+    let nu = m.control_dim();
+    let n = t.intervals;
+    let control_nodes = match t.controls {
+        ascent_shooting::ControlParameterization::PiecewiseConstant => n,
+        ascent_shooting::ControlParameterization::PiecewiseLinear => n + 1,
+    };
+    println!(
+        "  NLP (approx.): {} node states + {} control values{}",
+        (n + 1) * nx,
+        control_nodes * nu,
+        if p.problem.final_time.is_free() {
+            " + final time"
+        } else {
+            ""
+        }
+    );
+    SUCCESS
+}

@@ -1,0 +1,23 @@
+//! Exit codes of the `ascent` binary (documented in docs/cli.md).
+
+use ascent_sqp::SqpStatus;
+
+/// The solve converged / the file is valid.
+pub const SUCCESS: u8 = 0;
+/// An output (result file, plots) could not be written.
+pub const OUTPUT_ERROR: u8 = 1;
+/// Bad input: the problem file is invalid (one error message on stderr).
+pub const BAD_INPUT: u8 = 2;
+
+/// The exit code of a solver status: 0 only for `Converged`.
+pub fn of_status(status: SqpStatus) -> u8 {
+    match status {
+        SqpStatus::Converged => SUCCESS,
+        SqpStatus::AcceptableLevel => 3,
+        SqpStatus::MaxIterations => 4,
+        SqpStatus::LineSearchFailed => 5,
+        SqpStatus::LocallyInfeasible => 6,
+        SqpStatus::QpFailed => 7,
+        SqpStatus::EvaluationError => 8,
+    }
+}

@@ -1,0 +1,92 @@
+//! SVG plots of a result: every state and every control against time, one panel each.
+
+use std::path::Path;
+
+use ascent_problem::{NamedUnit, ResultFile};
+use plotters::prelude::*;
+
+type PlotResult = Result<(), Box<dyn std::error::Error>>;
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-9 * lo.abs().max(1.0));
+    (lo - pad, hi + pad)
+}
+
+/// One panel per variable: the dense trajectory as a line, the node values as dots.
+fn panels(
+    path: &Path,
+    title: &str,
+    variables: &[NamedUnit],
+    dense: &[(f64, Vec<f64>)],
+    nodes: &[(f64, Vec<f64>)],
+) -> PlotResult {
+    let n = variables.len().max(1);
+    let root = SVGBackend::new(path, (900, 260 * n as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let areas = root.split_evenly((n, 1));
+    for (i, (area, var)) in areas.iter().zip(variables).enumerate() {
+        let pick = |s: &[(f64, Vec<f64>)]| -> Vec<(f64, f64)> {
+            s.iter()
+                .filter_map(|(t, v)| v.get(i).map(|x| (*t, *x)))
+                .filter(|(t, x)| t.is_finite() && x.is_finite())
+                .collect()
+        };
+        let (line, dots) = (pick(dense), pick(nodes));
+        let (t0, t1) = range(line.iter().chain(&dots).map(|p| p.0));
+        let (y0, y1) = range(line.iter().chain(&dots).map(|p| p.1));
+        let caption = if i == 0 {
+            format!("{title}: {}", var.name)
+        } else {
+            var.name.clone()
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(80)
+            .build_cartesian_2d(t0..t1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc("t")
+            .y_desc(format!("{} [{}]", var.name, var.unit))
+            .draw()?;
+        chart.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))?;
+        chart.draw_series(dots.into_iter().map(|p| Circle::new(p, 2, RED.filled())))?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Writes `states.svg` and `controls.svg` into `dir` (created if missing).
+pub fn write_plots(dir: &Path, r: &ResultFile) -> PlotResult {
+    std::fs::create_dir_all(dir)?;
+    let zip = |t: &[f64], v: &[Vec<f64>]| -> Vec<(f64, Vec<f64>)> {
+        t.iter().copied().zip(v.iter().cloned()).collect()
+    };
+    let title = format!("{} ({})", r.problem, r.status);
+    panels(
+        &dir.join("states.svg"),
+        &title,
+        &r.states,
+        &zip(&r.dense.times, &r.dense.states),
+        &zip(&r.nodes.times, &r.nodes.states),
+    )?;
+    if !r.controls.is_empty() {
+        panels(
+            &dir.join("controls.svg"),
+            &title,
+            &r.controls,
+            &zip(&r.dense.times, &r.dense.controls),
+            &zip(&r.nodes.times, &r.nodes.controls),
+        )?;
+    }
+    Ok(())
+}

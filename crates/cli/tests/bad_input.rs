@@ -1,0 +1,86 @@
+//! Bad problem files through the binary: exit code 2, one clear error naming the field
+//! path, no panic (the library tests in crates/problem/tests/bad_input.rs cover every case).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn run(test: &str, args: &[&str], text: &str) -> (i32, String) {
+    let dir = std::env::temp_dir().join(format!("ascent-cli-bad-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p: PathBuf = dir.join("problem.json");
+    std::fs::write(&p, text).unwrap();
+    let out = dir.join("result.json");
+    let mut all: Vec<&str> = args.to_vec();
+    all.push(p.to_str().unwrap());
+    if args[0] == "solve" {
+        all.extend(["-o", out.to_str().unwrap()]);
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(&all)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!out.exists(), "no result for bad input");
+    (o.status.code().unwrap(), stderr)
+}
+
+const GOOD: &str = r#"{
+  "model": {
+    "states": [{"name": "x", "unit": "m"}, {"name": "v", "unit": "m/s"}],
+    "controls": [{"name": "u", "unit": "m/s^2", "lower": -1, "upper": 1}],
+    "dynamics": {"x": "v", "v": "u"}
+  },
+  "initial": {"x": 0, "v": 0},
+  "final": {"x": 1, "v": 0},
+  "final_time": {"lower": 0.5, "upper": 10, "guess": 2},
+  "objective": {"minimize": "tf"}
+}"#;
+
+fn one_error(stderr: &str, expected: &[&str]) {
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one error line, got: {stderr}");
+    for e in expected {
+        assert!(lines[0].contains(e), "'{e}' in: {}", lines[0]);
+    }
+}
+
+#[test]
+fn the_good_file_checks() {
+    let (code, stderr) = run("good", &["check"], GOOD);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
+fn unknown_key() {
+    let text = GOOD.replace("\"lower\": -1", "\"lowr\": -1");
+    let (code, stderr) = run("unknown", &["solve"], &text);
+    assert_eq!(code, 2);
+    one_error(&stderr, &["model.controls[0]", "unknown field `lowr`"]);
+}
+
+#[test]
+fn expression_that_does_not_parse() {
+    let text = GOOD.replace("\"v\": \"u\"", "\"v\": \"u * (1 +\"");
+    let (code, stderr) = run("parse", &["check"], &text);
+    assert_eq!(code, 2);
+    one_error(&stderr, &["model.dynamics.v", "column 9"]);
+}
+
+#[test]
+fn undefined_name() {
+    let text = GOOD.replace("\"v\": \"u\"", "\"v\": \"2 * thrst\"");
+    let (code, stderr) = run("undefined", &["solve"], &text);
+    assert_eq!(code, 2);
+    one_error(
+        &stderr,
+        &["model.dynamics.v: unknown name 'thrst' at column 5; defined names are t, x, v, u"],
+    );
+}
+
+#[test]
+fn final_time_bound_not_positive() {
+    let text = GOOD.replace("\"lower\": 0.5", "\"lower\": 0");
+    let (code, stderr) = run("tf", &["solve"], &text);
+    assert_eq!(code, 2);
+    one_error(&stderr, &["final_time.lower", "> 0"]);
+}

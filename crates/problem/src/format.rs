@@ -1,0 +1,531 @@
+//! The JSON problem format as serde structs (reference: docs/problem-format.md, schema:
+//! docs/problem.schema.json). Unknown keys are rejected everywhere. Omitted bounds mean
+//! "unbounded"; units are the user's own and must be consistent.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::Deserialize;
+
+/// A whole problem file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProblemFile {
+    /// Optional JSON Schema reference for editors (ignored).
+    #[serde(rename = "$schema", default)]
+    pub schema: Option<String>,
+    /// Short name of the problem (reported in the result).
+    #[serde(default)]
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// The model: a user model or a built-in one.
+    pub model: ModelSpec,
+    /// Initial conditions by state name (omitted states are free).
+    #[serde(default)]
+    pub initial: BTreeMap<String, Condition>,
+    /// Final conditions by state name (omitted states are free).
+    #[serde(default, rename = "final")]
+    pub final_conditions: BTreeMap<String, Condition>,
+    /// Final time: a number (fixed) or `{lower, upper, guess}` (free).
+    pub final_time: FinalTimeSpec,
+    /// `{"minimize": expr}` or `{"maximize": expr}`.
+    pub objective: ObjectiveSpec,
+    /// Path constraints, enforced at every node.
+    #[serde(default)]
+    pub path_constraints: Vec<ConstraintSpec>,
+    /// General boundary constraints in initial(x), final(x), tf.
+    #[serde(default)]
+    pub boundary_constraints: Vec<ConstraintSpec>,
+    /// Transcription options.
+    #[serde(default)]
+    pub transcription: TranscriptionSpec,
+    /// Solver options.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Initial guess.
+    #[serde(default)]
+    pub guess: GuessSpec,
+}
+
+/// The model: either `builtin` (with `parameters`) or the user-model keys.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// Name of a built-in model, e.g. `generic-hypersonic-vehicle`.
+    #[serde(default)]
+    pub builtin: Option<String>,
+    /// Parameters of the built-in model: a file path (relative to the problem file) or inline.
+    #[serde(default)]
+    pub parameters: Option<serde_json::Value>,
+    /// Named constants.
+    #[serde(default)]
+    pub constants: BTreeMap<String, ConstantSpec>,
+    /// The states, in order.
+    #[serde(default)]
+    pub states: Vec<VariableSpec>,
+    /// The controls, in order.
+    #[serde(default)]
+    pub controls: Vec<VariableSpec>,
+    /// Named intermediate expressions, evaluated in order.
+    #[serde(default)]
+    pub definitions: Vec<DefinitionSpec>,
+    /// One expression per state: its time derivative, by state name.
+    #[serde(default)]
+    pub dynamics: BTreeMap<String, String>,
+    /// Interpolated tables, callable by name.
+    #[serde(default)]
+    pub tables: Vec<TableSpec>,
+}
+
+/// A constant: a number, or `{"value": v, "unit": "..."}`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstantSpec {
+    /// Value (in `unit`).
+    pub value: f64,
+    /// Unit (informative).
+    pub unit: String,
+}
+
+/// A state or control.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariableSpec {
+    /// Name used in expressions.
+    pub name: String,
+    /// Unit (informative; reported and used in plot labels).
+    pub unit: String,
+    /// Lower bound at every node (omitted: none).
+    #[serde(default)]
+    pub lower: Option<f64>,
+    /// Upper bound at every node (omitted: none).
+    #[serde(default)]
+    pub upper: Option<f64>,
+    /// Scale (default max(|lower|, |upper|) when both are finite, else 1).
+    #[serde(default)]
+    pub scale: Option<f64>,
+}
+
+/// A named definition.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DefinitionSpec {
+    /// Name used in later expressions.
+    pub name: String,
+    /// The expression (may use t, states, controls, constants, tables, earlier definitions).
+    pub expr: String,
+    /// Unit (informative).
+    #[serde(default)]
+    pub unit: String,
+}
+
+/// Interpolation method of a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InterpolationSpec {
+    /// 1-D natural cubic spline (C2), the 1-D default.
+    Natural,
+    /// 1-D monotone cubic, Fritsch-Carlson (C1).
+    Monotone,
+    /// 1-D piecewise linear (C0).
+    Linear,
+    /// 2-D tensor-product natural cubic spline (C2), the 2-D default.
+    Bicubic,
+    /// 2-D bilinear (C0).
+    Bilinear,
+}
+
+/// Table values: numbers (1-D) or rows of numbers (2-D, `values[i][j] = f(x[i], y[j])`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableValues {
+    /// 1-D values, one per `x`.
+    One(Vec<f64>),
+    /// 2-D rows, one per `x`, each with one value per `y`.
+    Two(Vec<Vec<f64>>),
+}
+
+/// A 1-D or 2-D table.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableSpec {
+    /// Name used as a function in expressions.
+    pub name: String,
+    /// Breakpoints of the first argument, strictly ascending.
+    pub x: Vec<f64>,
+    /// Breakpoints of the second argument (2-D tables only), strictly ascending.
+    #[serde(default)]
+    pub y: Option<Vec<f64>>,
+    /// The values.
+    pub values: TableValues,
+    /// Interpolation (default natural in 1-D, bicubic in 2-D).
+    #[serde(default)]
+    pub interpolation: Option<InterpolationSpec>,
+    /// Unit of the first argument (informative).
+    #[serde(default)]
+    pub x_unit: String,
+    /// Unit of the second argument (informative).
+    #[serde(default)]
+    pub y_unit: String,
+    /// Unit of the values (informative).
+    #[serde(default)]
+    pub unit: String,
+}
+
+/// A boundary condition on one state: a number (fixed), `"free"`, or `{lower, upper}`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Condition {
+    /// Fixed value.
+    Fixed(f64),
+    /// No condition.
+    Free,
+    /// Bounded (either bound may be omitted).
+    Range {
+        /// Lower bound.
+        lower: Option<f64>,
+        /// Upper bound.
+        upper: Option<f64>,
+    },
+}
+
+/// The final time: fixed or free.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FinalTimeSpec {
+    /// Fixed final time (time units of the model).
+    Fixed(f64),
+    /// Free final time with bounds and a guess.
+    Free {
+        /// Lower bound, > 0.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+        /// Initial guess within the bounds.
+        guess: f64,
+    },
+}
+
+/// The objective.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectiveSpec {
+    /// Expression to minimize.
+    #[serde(default)]
+    pub minimize: Option<String>,
+    /// Expression to maximize.
+    #[serde(default)]
+    pub maximize: Option<String>,
+    /// Scale of the objective in the NLP (default 1).
+    #[serde(default)]
+    pub scale: Option<f64>,
+}
+
+/// A path or boundary constraint `lower <= expr <= upper`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintSpec {
+    /// Name (reported).
+    #[serde(default)]
+    pub name: String,
+    /// The expression.
+    pub expr: String,
+    /// Lower bound (omitted: none).
+    #[serde(default)]
+    pub lower: Option<f64>,
+    /// Upper bound (omitted: none).
+    #[serde(default)]
+    pub upper: Option<f64>,
+    /// Scale (default 1).
+    #[serde(default)]
+    pub scale: Option<f64>,
+    /// Unit (informative).
+    #[serde(default)]
+    pub unit: String,
+}
+
+/// Control parameterization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControlsSpec {
+    /// Piecewise constant (default).
+    #[default]
+    Constant,
+    /// Piecewise linear, continuous.
+    Linear,
+}
+
+/// Integrator on each shooting interval.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorSpec {
+    /// Classical RK4 with `steps` equal steps (default).
+    #[default]
+    Rk4,
+    /// Dormand-Prince 5(4), adaptive with `rtol`, `atol`.
+    Dopri5,
+    /// DOP853, adaptive with `rtol`, `atol`.
+    Dop853,
+}
+
+/// The `transcription` section.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TranscriptionSpec {
+    /// Number of shooting intervals (default 50).
+    pub intervals: usize,
+    /// Control parameterization (default constant).
+    pub controls: ControlsSpec,
+    /// Integrator (default rk4).
+    pub integrator: IntegratorSpec,
+    /// RK4 steps per interval (default 4).
+    pub steps: usize,
+    /// Relative tolerance of the adaptive integrators (default 1e-8).
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive integrators (default 1e-10).
+    pub atol: f64,
+    /// Integrate intervals in parallel (default true; results are identical).
+    pub parallel: bool,
+}
+
+impl Default for TranscriptionSpec {
+    fn default() -> Self {
+        Self {
+            intervals: 50,
+            controls: ControlsSpec::Constant,
+            integrator: IntegratorSpec::Rk4,
+            steps: 4,
+            rtol: 1e-8,
+            atol: 1e-10,
+            parallel: true,
+        }
+    }
+}
+
+/// Hessian mode of the SQP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum HessianSpec {
+    /// Exact Lagrangian Hessian, convexified (default).
+    #[default]
+    Exact,
+    /// Dense damped BFGS.
+    Bfgs,
+    /// Block-diagonal damped BFGS.
+    BlockBfgs,
+}
+
+/// The `solver` section.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSpec {
+    /// Hessian mode (default exact).
+    pub hessian: HessianSpec,
+    /// Iteration limit (default 200).
+    pub max_iterations: usize,
+    /// Tolerance on the constraint violation, stationarity and complementarity (default 1e-8).
+    pub tolerance: f64,
+    /// Acceptable-level tolerance (default 1e-6).
+    pub acceptable_tolerance: f64,
+    /// Consecutive acceptable iterates that stop the solve (default 15; 0 disables).
+    pub acceptable_iterations: usize,
+    /// 0 silent, 1 one log line per iteration, 2 details (default 1).
+    pub verbosity: u8,
+    /// Samples per interval of the dense trajectory in the result (default 10).
+    pub dense_samples_per_interval: usize,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        Self {
+            hessian: HessianSpec::Exact,
+            max_iterations: 200,
+            tolerance: 1e-8,
+            acceptable_tolerance: 1e-6,
+            acceptable_iterations: 15,
+            verbosity: 1,
+            dense_samples_per_interval: 10,
+        }
+    }
+}
+
+/// How the initial guess is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum GuessMethod {
+    /// States linear in time from `initial` to `final`, constant controls (default).
+    #[default]
+    Linear,
+    /// Forward simulation from `initial` with constant controls.
+    Simulate,
+    /// The node trajectory of a result file (`file`).
+    Result,
+}
+
+/// The `guess` section.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GuessSpec {
+    /// Method (default linear).
+    pub method: GuessMethod,
+    /// Initial state values by name (default: the fixed initial condition, else the middle
+    /// of a bounded one).
+    pub initial: BTreeMap<String, f64>,
+    /// Final state values by name (linear guess; default: the fixed final condition, else
+    /// the middle of a bounded one, else the initial value).
+    #[serde(rename = "final")]
+    pub final_values: BTreeMap<String, f64>,
+    /// Control values by name (default: the middle of finite bounds, else the finite bound,
+    /// else 0).
+    pub controls: BTreeMap<String, f64>,
+    /// Result file for the `result` method (relative to the problem file).
+    pub file: Option<String>,
+}
+
+// ------------------------------------------------------------------ custom deserializers
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RangeFields {
+    #[serde(default)]
+    lower: Option<f64>,
+    #[serde(default)]
+    upper: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FreeTimeFields {
+    lower: f64,
+    upper: f64,
+    guess: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConstantFields {
+    value: f64,
+    #[serde(default)]
+    unit: String,
+}
+
+/// A visitor accepting a number or a map (and, for conditions, the string "free").
+struct NumberOrMap<T> {
+    expecting: &'static str,
+    number: fn(f64) -> T,
+    free: Option<T>,
+}
+
+macro_rules! number_or_map_impl {
+    ($ty:ty, $fields:ty, $from_fields:expr) => {
+        impl<'de> Visitor<'de> for NumberOrMap<$ty> {
+            type Value = $ty;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(self.expecting)
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<$ty, E> {
+                Ok((self.number)(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<$ty, E> {
+                Ok((self.number)(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<$ty, E> {
+                Ok((self.number)(v as f64))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<$ty, E> {
+                match (&self.free, v) {
+                    (Some(free), "free") => Ok(free.clone()),
+                    _ => Err(E::invalid_value(de::Unexpected::Str(v), &self)),
+                }
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$ty, A::Error> {
+                let fields: $fields =
+                    Deserialize::deserialize(de::value::MapAccessDeserializer::new(map))?;
+                Ok($from_fields(fields))
+            }
+        }
+    };
+}
+
+number_or_map_impl!(Condition, RangeFields, |f: RangeFields| Condition::Range {
+    lower: f.lower,
+    upper: f.upper
+});
+number_or_map_impl!(FinalTimeSpec, FreeTimeFields, |f: FreeTimeFields| {
+    FinalTimeSpec::Free {
+        lower: f.lower,
+        upper: f.upper,
+        guess: f.guess,
+    }
+});
+number_or_map_impl!(ConstantSpec, ConstantFields, |f: ConstantFields| {
+    ConstantSpec {
+        value: f.value,
+        unit: f.unit,
+    }
+});
+
+impl<'de> Deserialize<'de> for Condition {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NumberOrMap {
+            expecting:
+                "a number (fixed), \"free\", or {\"lower\": number, \"upper\": number} (bounded)",
+            number: Condition::Fixed,
+            free: Some(Condition::Free),
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for FinalTimeSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NumberOrMap {
+            expecting: "a number (fixed final time) or {\"lower\": number, \"upper\": number, \"guess\": number} (free final time)",
+            number: FinalTimeSpec::Fixed,
+            free: None,
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for ConstantSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NumberOrMap {
+            expecting: "a number or {\"value\": number, \"unit\": string}",
+            number: |v| ConstantSpec {
+                value: v,
+                unit: String::new(),
+            },
+            free: None,
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for TableValues {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = serde_json::Value::deserialize(d)?;
+        let bad = || {
+            de::Error::custom(
+                "expected an array of numbers (1-D table) or an array of rows of numbers (2-D table, one row per x)",
+            )
+        };
+        let serde_json::Value::Array(items) = v else {
+            return Err(bad());
+        };
+        if items.iter().all(|i| i.is_number()) {
+            return Ok(TableValues::One(
+                items.iter().filter_map(|i| i.as_f64()).collect(),
+            ));
+        }
+        let mut rows = Vec::new();
+        for (k, item) in items.iter().enumerate() {
+            let serde_json::Value::Array(row) = item else {
+                return Err(bad());
+            };
+            if !row.iter().all(|i| i.is_number()) {
+                return Err(de::Error::custom(format!(
+                    "row {k} has an entry that is not a number"
+                )));
+            }
+            rows.push(row.iter().filter_map(|i| i.as_f64()).collect());
+        }
+        Ok(TableValues::Two(rows))
+    }
+}

@@ -1,0 +1,32 @@
+//! JSON problem files for ascent (reference: docs/problem-format.md; schema:
+//! docs/problem.schema.json).
+//!
+//! - [`parse_problem_file`] / [`load_problem`]: serde structs ([`ProblemFile`]) with every
+//!   error naming its JSON field path ([`InputError`]).
+//! - The expression language ([`expression`]): parsed once, compiled to a register
+//!   [`Tape`] that runs on f64 and on dual numbers; tables ([`table`]) with natural or
+//!   monotone cubic (1-D) and bicubic (2-D) interpolation.
+//! - [`compile_problem`]: a [`UserModel`] implementing `ascent_shooting::OcpModel`, with the
+//!   bounds, scales, options and guess of a [`CompiledProblem`], ready for
+//!   `ascent_shooting::solve`.
+//! - [`ResultFile`] and [`write_result`]: the result JSON, written atomically.
+
+pub mod compile;
+mod convert;
+mod error;
+pub mod expression;
+pub mod format;
+mod result;
+pub mod table;
+pub mod tape;
+mod user_model;
+
+pub use convert::{compile_problem, load_problem, parse_problem_file, CompiledProblem, Sense};
+pub use error::InputError;
+pub use format::ProblemFile;
+pub use result::{
+    write_atomically, write_result, ConstraintViolations, IterationRow, Multipliers, NamedUnit,
+    ResultFile, TrajectorySamples,
+};
+pub use tape::{Tables, Tape};
+pub use user_model::UserModel;

@@ -1,0 +1,209 @@
+//! The result file: serde structs built from an [`OcpSolution`], written atomically.
+
+use std::io::Write;
+use std::path::Path;
+
+use ascent_shooting::OcpSolution;
+use serde::{Deserialize, Serialize};
+
+use crate::convert::{CompiledProblem, Sense};
+
+/// A named quantity with its unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NamedUnit {
+    /// Name as in the problem file.
+    pub name: String,
+    /// Unit as in the problem file.
+    pub unit: String,
+}
+
+/// Samples of a trajectory: `states[k][i]` is state i at `times[k]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajectorySamples {
+    /// Times (model time units).
+    pub times: Vec<f64>,
+    /// State vectors, one per time.
+    pub states: Vec<Vec<f64>>,
+    /// Control vectors, one per time.
+    pub controls: Vec<Vec<f64>>,
+}
+
+/// How well the result satisfies the constraints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConstraintViolations {
+    /// Largest continuity defect |Phi_k - s_{k+1}| / state scale.
+    pub max_continuity_defect: f64,
+    /// Largest violation of a bound, path or boundary constraint (scaled units).
+    pub max_constraint_violation: f64,
+    /// Largest deviation of the dense re-integration (DOPRI5, 1e-10) from the node
+    /// states / state scale.
+    pub dense_deviation: f64,
+    /// Scaled KKT stationarity error at the final iterate.
+    pub stationarity: f64,
+    /// Scaled complementarity error at the final iterate.
+    pub complementarity: f64,
+}
+
+/// Multipliers of the NLP (scaled NLP units unless stated).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Multipliers {
+    /// Costate estimates at t_1..t_N (continuity multipliers in physical units).
+    pub costates: Vec<Vec<f64>>,
+    /// Multiplier of every NLP constraint row.
+    pub constraints: Vec<f64>,
+    /// Multiplier of every NLP variable bound.
+    pub bounds: Vec<f64>,
+}
+
+/// One SQP iteration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IterationRow {
+    /// Iteration number (0 = starting point).
+    pub iteration: usize,
+    /// Objective of the scaled NLP.
+    pub objective: f64,
+    /// Constraint violation (scaled).
+    pub constraint_violation: f64,
+    /// Scaled stationarity error.
+    pub stationarity: f64,
+    /// Step length of the step into this iterate.
+    pub step_length: f64,
+}
+
+/// The result file written by `ascent solve`. Non-finite numbers are written as `null`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResultFile {
+    /// Problem name.
+    pub problem: String,
+    /// SQP status: Converged, AcceptableLevel, MaxIterations, LineSearchFailed,
+    /// LocallyInfeasible, QpFailed or EvaluationError.
+    pub status: String,
+    /// True only for status Converged.
+    pub converged: bool,
+    /// Why the solver stopped.
+    pub message: String,
+    /// "minimize" or "maximize".
+    pub sense: String,
+    /// The objective as the user wrote it (the maximized value for maximize).
+    pub objective: Option<f64>,
+    /// Final time (model time units).
+    pub final_time: f64,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// Wall-clock seconds of the SQP solve.
+    pub solve_seconds: f64,
+    /// States in order.
+    pub states: Vec<NamedUnit>,
+    /// Controls in order.
+    pub controls: Vec<NamedUnit>,
+    /// Node values (N + 1 nodes).
+    pub nodes: TrajectorySamples,
+    /// Dense re-integration of the optimal controls.
+    pub dense: TrajectorySamples,
+    /// Constraint violations and KKT errors.
+    pub violations: ConstraintViolations,
+    /// Multipliers.
+    pub multipliers: Multipliers,
+    /// SQP iteration history.
+    pub history: Vec<IterationRow>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl ResultFile {
+    /// The result of `solution` for `problem`.
+    pub fn new(problem: &CompiledProblem, solution: &OcpSolution) -> Self {
+        let objective = match problem.sense {
+            Sense::Minimize => solution.objective,
+            Sense::Maximize => -solution.objective,
+        };
+        let sqp = &solution.sqp;
+        ResultFile {
+            problem: problem.name.clone(),
+            status: solution.status.to_string(),
+            converged: solution.status == ascent_sqp::SqpStatus::Converged,
+            message: solution.message.clone(),
+            sense: problem.sense.as_str().into(),
+            objective: finite(objective),
+            final_time: solution.final_time,
+            iterations: solution.iterations,
+            solve_seconds: sqp.timings.total,
+            states: problem.states.clone(),
+            controls: problem.controls.clone(),
+            nodes: TrajectorySamples {
+                times: solution.node_times.clone(),
+                states: solution.states.clone(),
+                controls: solution.controls.clone(),
+            },
+            dense: TrajectorySamples {
+                times: solution.dense.times.clone(),
+                states: solution.dense.states.clone(),
+                controls: solution.dense.controls.clone(),
+            },
+            violations: ConstraintViolations {
+                max_continuity_defect: solution.max_continuity_defect,
+                max_constraint_violation: solution.max_constraint_violation,
+                dense_deviation: solution.dense_deviation,
+                stationarity: sqp.kkt.stationarity,
+                complementarity: sqp.kkt.complementarity,
+            },
+            multipliers: Multipliers {
+                costates: solution.costates.clone(),
+                constraints: sqp.constraint_multipliers.clone(),
+                bounds: sqp.bound_multipliers.clone(),
+            },
+            history: sqp
+                .history
+                .iter()
+                .map(|h| IterationRow {
+                    iteration: h.iteration,
+                    objective: h.objective,
+                    constraint_violation: h.constraint_violation,
+                    stationarity: h.stationarity,
+                    step_length: h.step_length,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Writes `contents` to `path` atomically: a temporary file in the same directory, synced,
+/// then renamed over `path`. A crash leaves either the old file or the new one.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "result.json".into());
+    let temp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let outcome = (|| {
+        let mut f = std::fs::File::create(&temp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    if outcome.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    outcome
+}
+
+/// Serializes `result` (pretty JSON) and writes it atomically to `path`.
+pub fn write_result(path: &Path, result: &ResultFile) -> std::io::Result<()> {
+    let mut text = serde_json::to_string_pretty(result).map_err(std::io::Error::other)?;
+    text.push('\n');
+    write_atomically(path, text.as_bytes())
+}
+
+/// The parts of a result file a guess needs (the rest may hold `null`s).
+#[derive(Clone, Debug, Deserialize)]
+pub(crate) struct ResultTrajectory {
+    pub states: Vec<NamedUnit>,
+    pub controls: Vec<NamedUnit>,
+    pub nodes: TrajectorySamples,
+}

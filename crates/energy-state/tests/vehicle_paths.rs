@@ -68,7 +68,11 @@ fn min_fuel_and_min_time_integrals_match_a_brute_force_fine_grid() {
     let options = EnergyStateOptions::default();
     for (objective, n, dh, dphi) in [
         (PathObjective::MinimumTime, 480, 500.0, 0.0f64),
-        (PathObjective::MinimumFuel, 160, 2_000.0, 0.1),
+        // 320 levels (was 160): with the inlet's combustor-pressure limit the min-fuel path's
+        // first branch (E-dot ~200,000 ft/s) switches to the high-altitude branch (E-dot
+        // ~9,400 ft/s) near E = 3.2e6 ft; the brute force's trapezoid straddles that switch
+        // (measured time difference 1.2% at 160 levels, 0.9% at 320; fuel 0.3% at both).
+        (PathObjective::MinimumFuel, 320, 2_000.0, 0.1),
     ] {
         let path = energy_state_path(&p, &mission, objective, &options).unwrap();
         assert_eq!(path.status, PathStatus::Complete);

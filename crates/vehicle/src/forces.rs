@@ -13,6 +13,9 @@ use num_dual::DualNum;
 pub struct EngineDiagnostics<D> {
     /// Captured freestream stream-tube height (ft).
     pub capture_height: D,
+    /// Fraction of the geometric capture kept by the variable-geometry inlet (1 below the
+    /// combustor-entry pressure limit, p2_max / p2_geom far above it; dimensionless).
+    pub captured_fraction: D,
     /// Captured air mass flow (slug/s).
     pub air_mass_flow: D,
     /// Mach number behind the forebody shock (inlet entrance).
@@ -249,6 +252,7 @@ pub fn aero_propulsive_forces<D: DualNum<Primitive = f64> + Copy>(
         mach,
         engine: EngineDiagnostics {
             capture_height: e.capture_height,
+            captured_fraction: e.captured_fraction,
             air_mass_flow: e.air_mass_flow,
             inlet_mach: e.inlet_mach,
             combustor_entry_mach: e.combustor_entry_mach,

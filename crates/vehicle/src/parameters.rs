@@ -40,6 +40,12 @@ pub struct VehicleParameters {
     /// Combustor-entrance pressure scale p_c (psf) of the efficiency law
     /// eta_c = eta_max (1 - exp(-p2/p_c)).
     pub combustion_pressure_scale_psf: f64,
+    /// Design maximum combustor-entry static pressure p2_max (psf): above it the
+    /// variable-geometry inlet spills air so that p2 stays near p2_max.
+    pub max_combustor_entry_pressure_psf: f64,
+    /// Blend width w (dimensionless, in ln p) of the smooth limit
+    /// ln p2 = smooth_min(ln p2_geom, ln p2_max, w); p2 = p2_geom (1 + (p2_geom/p2_max)^(1/w))^(-w).
+    pub combustor_pressure_limit_blend: f64,
     /// Stoichiometric hydrogen/air mass ratio f_st.
     pub stoichiometric_fuel_air_ratio: f64,
     /// Hydrogen lower heating value h_PR (BTU/lb).
@@ -86,6 +92,8 @@ impl Default for VehicleParameters {
             nozzle_area_ratio: 2.5,
             combustion_efficiency_max: 0.95,
             combustion_pressure_scale_psf: 100.0,
+            max_combustor_entry_pressure_psf: 5_000.0,
+            combustor_pressure_limit_blend: 0.1,
             stoichiometric_fuel_air_ratio: 0.0292,
             fuel_heating_value_btu_per_lb: 51_571.0,
             min_combustor_exit_mach: 1.2,
@@ -158,7 +166,7 @@ impl VehicleParameters {
 
     /// Checks every parameter; the error names the field and the valid range.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        let fields: [(&str, f64); 25] = [
+        let fields: [(&str, f64); 27] = [
             ("gross_weight_lb", self.gross_weight_lb),
             ("length_ft", self.length_ft),
             ("width_ft", self.width_ft),
@@ -177,6 +185,14 @@ impl VehicleParameters {
             (
                 "combustion_pressure_scale_psf",
                 self.combustion_pressure_scale_psf,
+            ),
+            (
+                "max_combustor_entry_pressure_psf",
+                self.max_combustor_entry_pressure_psf,
+            ),
+            (
+                "combustor_pressure_limit_blend",
+                self.combustor_pressure_limit_blend,
             ),
             (
                 "stoichiometric_fuel_air_ratio",
@@ -259,6 +275,11 @@ impl VehicleParameters {
             self.combustion_efficiency_max <= 1.0,
             "combustion_efficiency_max",
             "must be in (0, 1]".into(),
+        )?;
+        check(
+            self.combustor_pressure_limit_blend <= 1.0,
+            "combustor_pressure_limit_blend",
+            "must be in (0, 1] (width in ln p2 of the smooth pressure limit)".into(),
         )?;
         check(
             self.stoichiometric_fuel_air_ratio < 0.2,

@@ -1,4 +1,5 @@
-//! The scramjet: forebody-shock capture, inlet turning, diffuser, constant-area hydrogen
+//! The scramjet: forebody-shock capture, the variable-geometry inlet's smooth combustor-entry
+//! pressure limit (air spillage), inlet turning, diffuser, constant-area hydrogen
 //! combustor (Rayleigh flow with a smooth thermal-choking cap), isentropic internal nozzle and
 //! the afterbody plume (Chavez-Schmidt pressure law). Equations: docs/vehicle-model.md.
 
@@ -34,6 +35,7 @@ pub(crate) struct Engine<D> {
     pub z_plume: D,
     pub fuel_flow: D,
     pub capture_height: D,
+    pub captured_fraction: D,
     pub air_mass_flow: D,
     pub inlet_mach: D,
     pub combustor_entry_mach: D,
@@ -86,7 +88,32 @@ pub(crate) fn engine<D: DualNum<Primitive = f64> + Copy>(
             format!("capture height {} ft is not positive", h_cap.re()),
         ));
     }
-    let m_air = fs.density * fs.velocity * h_cap * b;
+    let m_geom = fs.density * fs.velocity * h_cap * b;
+    let a1_geom = m_geom / (rho1 * v1);
+
+    // Diffuser (fixed-geometry design point): A2 = eps_d A1 with total-pressure recovery pi_d.
+    let t0 = t1 * total_temperature_ratio(m1, G);
+    let p01 = p1 * total_pressure_ratio(m1, G);
+    let p02_geom = p01 * p.diffuser_pressure_recovery;
+    let ln_a2 = ln_area_ratio(m1, G) + (p.diffuser_area_ratio * p.diffuser_pressure_recovery).ln();
+    let m2 = supersonic_mach_from_ln_area_ratio(ln_a2, G, "diffuser (inlet unstart)")?;
+    let t2 = t0 / total_temperature_ratio(m2, G);
+    let p2_geom = p02_geom / total_pressure_ratio(m2, G);
+
+    // Variable-geometry inlet: above the design combustor-entry pressure p2_max the inlet spills
+    // air (cowl translation) so that the combustor entry pressure is limited smoothly to p2_max:
+    // ln p2 = smooth_min(ln p2_geom, ln p2_max, w). With the combustor area, M2 and T2 of the
+    // design point kept, p2 and rho2 scale with the captured mass flow, so the captured fraction
+    // is s = p2 / p2_geom (1 below the limit, p2_max / p2_geom far above it).
+    let ln_p2_geom = p2_geom.ln();
+    let ln_p2 = smooth_min(
+        ln_p2_geom,
+        D::from(p.max_combustor_entry_pressure_psf.ln()),
+        p.combustor_pressure_limit_blend,
+    );
+    let captured_fraction = (ln_p2 - ln_p2_geom).exp();
+    let p2 = p2_geom * captured_fraction;
+    let m_air = m_geom * captured_fraction;
     let a1 = m_air / (rho1 * v1);
 
     // Inlet turning of the captured stream thrust from the ramp direction to the engine axis.
@@ -94,17 +121,9 @@ pub(crate) fn engine<D: DualNum<Primitive = f64> + Copy>(
     let x_turn = f1 * (1.0 - tau1.cos());
     let z_turn = f1 * tau1.sin();
 
-    // Diffuser: A2 = eps_d A1 with total-pressure recovery pi_d.
-    let t0 = t1 * total_temperature_ratio(m1, G);
-    let p01 = p1 * total_pressure_ratio(m1, G);
-    let p02 = p01 * p.diffuser_pressure_recovery;
-    let ln_a2 = ln_area_ratio(m1, G) + (p.diffuser_area_ratio * p.diffuser_pressure_recovery).ln();
-    let m2 = supersonic_mach_from_ln_area_ratio(ln_a2, G, "diffuser (inlet unstart)")?;
-    let t2 = t0 / total_temperature_ratio(m2, G);
-    let p2 = p02 / total_pressure_ratio(m2, G);
     let rho2 = p2 / (t2 * R);
     let v2 = m2 * (t2 * (G * R)).sqrt();
-    let a2 = a1 * p.diffuser_area_ratio;
+    let a2 = a1_geom * p.diffuser_area_ratio;
 
     // Combustor: constant area, fuel (no axial momentum) f = phi f_st, burned fraction
     // min(phi, 1) (smooth), efficiency eta_c(p2), heat q = eta_c f_b h_PR / (1 + f).
@@ -164,6 +183,7 @@ pub(crate) fn engine<D: DualNum<Primitive = f64> + Copy>(
         z_plume,
         fuel_flow: m_air * f * G0,
         capture_height: h_cap,
+        captured_fraction,
         air_mass_flow: m_air,
         inlet_mach: m1,
         combustor_entry_mach: m2,

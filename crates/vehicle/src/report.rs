@@ -55,6 +55,8 @@ pub struct ConditionReport {
     /// dE/dW_f = E-dot / W_f-dot (ft/lb); null when phi = 0.
     pub energy_per_fuel_ft_per_lb: Option<f64>,
     pub capture_height_ft: f64,
+    /// Fraction of the geometric capture kept by the inlet's pressure limit (dimensionless).
+    pub captured_fraction: f64,
     pub air_mass_flow_slug_per_s: f64,
     pub inlet_mach: f64,
     pub combustor_entry_mach: f64,
@@ -134,6 +136,7 @@ pub fn condition_report(
         energy_rate_ft_per_s: rates.energy_rate,
         energy_per_fuel_ft_per_lb: (phi > 0.0).then(|| rates.energy_rate / f.fuel_flow),
         capture_height_ft: e.capture_height,
+        captured_fraction: e.captured_fraction,
         air_mass_flow_slug_per_s: e.air_mass_flow,
         inlet_mach: e.inlet_mach,
         combustor_entry_mach: e.combustor_entry_mach,

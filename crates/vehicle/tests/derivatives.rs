@@ -87,6 +87,10 @@ fn first_derivatives_inside_the_blends() {
         [36_100.0, 7_000.0, 0.05, 0.7],
         [38_000.0, 5_800.0, 0.0, 0.5],
         [20_000.0, 5_000.0, 0.1, 1.5],
+        // Inside the inlet's combustor-entry pressure limit blend (p2_geom near p2_max) and
+        // far above it.
+        [35_000.0, 10_000.0, 0.0, 1.0],
+        [25_000.0, 18_000.0, 0.05, 1.2],
     ] {
         check_point(&p, x);
     }

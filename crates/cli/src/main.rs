@@ -4,9 +4,12 @@
 //! written, 2 bad input, 3-8 one per solver failure status (see [`exit_code`]).
 
 mod check;
+mod compare;
+mod energy_state;
 mod exit_code;
 mod plots;
 mod solve;
+mod vehicle;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,6 +42,62 @@ enum Command {
         /// The problem file.
         problem: PathBuf,
     },
+    /// Run both methods on the paper's SSTO problems and write the comparison report,
+    /// figures and (optionally) regression baselines.
+    Compare {
+        /// Comma-separated problems: min-fuel, min-time.
+        #[arg(long, default_value = "min-fuel,min-time")]
+        problems: String,
+        /// Directory of ssto-min-fuel.json and ssto-min-time.json.
+        #[arg(long, default_value = "problems")]
+        problem_dir: PathBuf,
+        /// Directory for comparison.json and the SVG figures.
+        #[arg(long, default_value = "validation/report")]
+        out: PathBuf,
+        /// The Markdown report (figures linked relative to it).
+        #[arg(long, default_value = "validation/REPORT.md")]
+        report: PathBuf,
+        /// Also write the key numbers as regression baselines to this file
+        /// (e.g. validation/baselines/ssto.json).
+        #[arg(long)]
+        write_baselines: Option<PathBuf>,
+    },
+    /// Energy-state analysis: envelope, time-scale tables, min-fuel and min-time paths.
+    EnergyState {
+        /// The analysis file: {"vehicle": "<file>" or {...}, "mission": {...}, "options": {...}}.
+        problem: PathBuf,
+        /// Result file (default: <problem stem>.energy-state.json).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Directory for the SVG plots.
+        #[arg(long)]
+        plots: Option<PathBuf>,
+    },
+    /// Every force, coefficient, fuel flow, Isp and state rate of the vehicle at one
+    /// condition, as JSON on stdout.
+    Vehicle {
+        /// Altitude (ft).
+        #[arg(long)]
+        h: f64,
+        /// Speed (ft/s).
+        #[arg(long)]
+        v: f64,
+        /// Angle of attack (rad).
+        #[arg(long, allow_hyphen_values = true)]
+        alpha: f64,
+        /// Fuel equivalence ratio (-).
+        #[arg(long)]
+        phi: f64,
+        /// Flight-path angle (rad).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        gamma: f64,
+        /// Weight (lb; default the gross weight of the parameter file).
+        #[arg(long)]
+        weight: Option<f64>,
+        /// Vehicle parameter file.
+        #[arg(long, default_value = "problems/vehicles/generic-hypersonic.json")]
+        vehicle: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -50,6 +109,43 @@ fn main() -> ExitCode {
             plots,
         } => solve::run(&problem, output, plots),
         Command::Check { problem } => check::run(&problem),
+        Command::Compare {
+            problems,
+            problem_dir,
+            out,
+            report,
+            write_baselines,
+        } => compare::run(&compare::CompareArgs {
+            problems,
+            out,
+            report,
+            problem_dir,
+            write_baselines,
+        }),
+        Command::EnergyState {
+            problem,
+            output,
+            plots,
+        } => energy_state::run(&problem, output, plots),
+        Command::Vehicle {
+            h,
+            v,
+            alpha,
+            phi,
+            gamma,
+            weight,
+            vehicle,
+        } => vehicle::run(
+            &vehicle,
+            &vehicle::Condition {
+                h,
+                v,
+                alpha,
+                phi,
+                gamma,
+                weight,
+            },
+        ),
     };
     ExitCode::from(code)
 }

@@ -120,8 +120,9 @@ impl StepSequence {
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut x_end = Vec::new();
         for j in (0..nz).filter(|&j| selected[j]) {
-            let (xs, ps, len) =
-                seeded(x0, p, length, |i, v| Dual64::new(v, if i == j { 1.0 } else { 0.0 }));
+            let (xs, ps, len) = seeded(x0, p, length, |i, v| {
+                Dual64::new(v, if i == j { 1.0 } else { 0.0 })
+            });
             let end = self.propagate(system, t0, len, &xs, &ps)?;
             for (i, e) in end.iter().enumerate() {
                 jacobian.set(i, j, e.eps);

@@ -255,7 +255,9 @@ fn selected_inputs_give_the_same_columns_and_fewer_passes() {
     let steps = StepSequence::uniform(Method::Rk4 { steps: 4 }.tableau(), 4);
     let (x0, u) = (&z[..4], &z[4..]);
     let w = [1e-4, 1e-2, 1.0, 1e-3];
-    let full = steps.second_order(&PointMassFlight, 0.0, 20.0, x0, u, &w).unwrap();
+    let full = steps
+        .second_order(&PointMassFlight, 0.0, 20.0, x0, u, &w)
+        .unwrap();
     let selected = [true, false, true, true, true, false, true];
     let part = steps
         .second_order_selected(&PointMassFlight, 0.0, 20.0, x0, u, &w, &selected)
@@ -263,16 +265,30 @@ fn selected_inputs_give_the_same_columns_and_fewer_passes() {
     let first = steps
         .first_order_selected(&PointMassFlight, 0.0, 20.0, x0, u, &selected)
         .unwrap();
-    let first_full = steps.first_order(&PointMassFlight, 0.0, 20.0, x0, u).unwrap();
+    let first_full = steps
+        .first_order(&PointMassFlight, 0.0, 20.0, x0, u)
+        .unwrap();
     for a in 0..7 {
         for k in 0..4 {
-            let expect = if selected[a] { full.jacobian.get(k, a) } else { 0.0 };
+            let expect = if selected[a] {
+                full.jacobian.get(k, a)
+            } else {
+                0.0
+            };
             assert_eq!(part.jacobian.get(k, a), expect);
-            let expect = if selected[a] { first_full.jacobian.get(k, a) } else { 0.0 };
+            let expect = if selected[a] {
+                first_full.jacobian.get(k, a)
+            } else {
+                0.0
+            };
             assert_eq!(first.jacobian.get(k, a), expect);
         }
         for b in 0..7 {
-            let expect = if selected[a] && selected[b] { full.weighted_hessian.get(a, b) } else { 0.0 };
+            let expect = if selected[a] && selected[b] {
+                full.weighted_hessian.get(a, b)
+            } else {
+                0.0
+            };
             assert_eq!(part.weighted_hessian.get(a, b), expect);
         }
     }

@@ -18,7 +18,8 @@ use crate::format::*;
 use crate::result::{NamedUnit, ResultTrajectory};
 use crate::table::{Interpolation1d, Interpolation2d, Table1d, Table2d};
 use crate::tape::{Op, Tables, TapeBuilder};
-use crate::user_model::UserModel;
+use crate::user_model::{UserModel, VEHICLE_CONTROLS, VEHICLE_MODEL, VEHICLE_STATES};
+use ascent_vehicle::VehicleParameters;
 
 /// Whether the objective is minimized or maximized.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,6 +65,70 @@ pub struct CompiledProblem {
     pub boundary_constraints: Vec<String>,
     /// Number of 1-D and 2-D tables.
     pub tables: (usize, usize),
+}
+
+/// The built-in vehicle of `model`, if it names one: checks the name, loads the parameters
+/// (a file path relative to the problem file, or inline), and requires the states
+/// (h, V, gamma, W) and controls (alpha, phi) in that order with no dynamics.
+fn builtin_vehicle(
+    model: &ModelSpec,
+    base: &Path,
+) -> Result<Option<VehicleParameters>, InputError> {
+    let Some(builtin) = &model.builtin else {
+        if model.parameters.is_some() {
+            return Err(InputError::new(
+                "model.parameters",
+                "parameters belong to a built-in model; remove them or name the model with \"builtin\"",
+            ));
+        }
+        return Ok(None);
+    };
+    if builtin != VEHICLE_MODEL {
+        return Err(InputError::new(
+            "model.builtin",
+            format!("unknown built-in model '{builtin}'; the built-in model is '{VEHICLE_MODEL}'"),
+        ));
+    }
+    let vehicle = match &model.parameters {
+        None => VehicleParameters::default(),
+        Some(serde_json::Value::String(file)) => VehicleParameters::from_json_file(base.join(file))
+            .map_err(|e| InputError::new("model.parameters", format!("{file}: {e}")))?,
+        Some(value @ serde_json::Value::Object(_)) => {
+            let v: VehicleParameters = serde_json::from_value(value.clone())
+                .map_err(|e| InputError::new("model.parameters", e.to_string()))?;
+            v.validate()
+                .map_err(|e| InputError::new("model.parameters", e.to_string()))?;
+            v
+        }
+        Some(_) => {
+            return Err(InputError::new(
+                "model.parameters",
+                "give a vehicle parameter file (a path relative to this file) or the parameters as an object",
+            ))
+        }
+    };
+    fn names(list: &[VariableSpec]) -> Vec<&str> {
+        list.iter().map(|v| v.name.as_str()).collect()
+    }
+    if names(&model.states) != VEHICLE_STATES {
+        return Err(InputError::new(
+            "model.states",
+            format!("the built-in vehicle's states are {VEHICLE_STATES:?} (ft, ft/s, rad, lb), in this order; list them with their bounds and scales"),
+        ));
+    }
+    if names(&model.controls) != VEHICLE_CONTROLS {
+        return Err(InputError::new(
+            "model.controls",
+            format!("the built-in vehicle's controls are {VEHICLE_CONTROLS:?} (rad, -), in this order; list them with their bounds and scales"),
+        ));
+    }
+    if !model.dynamics.is_empty() {
+        return Err(InputError::new(
+            "model.dynamics",
+            "the built-in vehicle brings its own equations of motion; remove model.dynamics",
+        ));
+    }
+    Ok(Some(vehicle))
 }
 
 /// Parses problem-file text; errors name the JSON path (unknown keys, missing fields,
@@ -407,18 +472,7 @@ fn finite_mid(lo: f64, hi: f64) -> Option<f64> {
 /// file refer to.
 pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProblem, InputError> {
     let model = &file.model;
-    if let Some(builtin) = &model.builtin {
-        return Err(InputError::new(
-            "model.builtin",
-            format!("built-in model '{builtin}' is not available yet (the vehicle crate is not wired to problem files); state the model as a user model (constants, states, controls, definitions, dynamics) for now"),
-        ));
-    }
-    if model.parameters.is_some() {
-        return Err(InputError::new(
-            "model.parameters",
-            "parameters belong to a built-in model; remove them or name the model with \"builtin\"",
-        ));
-    }
+    let vehicle = builtin_vehicle(model, base)?;
     if model.states.is_empty() {
         return Err(InputError::new(
             "model.states",
@@ -527,8 +581,8 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         control_scale[i] = check_scale(&format!("{p}.scale"), s.scale, default)?;
     }
 
-    // Dynamics.
-    for name in model.dynamics.keys() {
+    // Dynamics (the built-in vehicle brings its own).
+    for name in model.dynamics.keys().filter(|_| vehicle.is_none()) {
         if !names.states.contains(name) {
             return Err(InputError::new(
                 format!("model.dynamics.{name}"),
@@ -541,7 +595,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
     }
     let mut compiler = Compiler::new(&names, TapeBuilder::new(&tables));
     let mut outputs = Vec::new();
-    for s in &names.states {
+    for s in names.states.iter().filter(|_| vehicle.is_none()) {
         let path = format!("model.dynamics.{s}");
         let Some(text) = model.dynamics.get(s) else {
             return Err(InputError::new(
@@ -706,6 +760,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         nu,
         tables: tables.clone(),
         dynamics,
+        vehicle,
         running,
         mayer,
         path: path_tape,

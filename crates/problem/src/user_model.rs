@@ -4,7 +4,16 @@
 use ascent_ode::{RhsError, Scalar};
 use ascent_shooting::OcpModel;
 
+use ascent_vehicle::{state_rates, VehicleParameters};
+
 use crate::tape::{Tables, Tape};
+
+/// Names of the built-in generic hypersonic vehicle's states and controls, in order.
+pub const VEHICLE_STATES: [&str; 4] = ["h", "V", "gamma", "W"];
+/// Controls of the built-in vehicle.
+pub const VEHICLE_CONTROLS: [&str; 2] = ["alpha", "phi"];
+/// Name of the built-in vehicle model in problem files.
+pub const VEHICLE_MODEL: &str = "generic-hypersonic-vehicle";
 
 /// A user model compiled from a problem file. Point tapes take `[t]`, states, controls;
 /// endpoint tapes take initial states, final states, `[tf]`.
@@ -16,8 +25,11 @@ pub struct UserModel {
     pub nu: usize,
     /// The tables the tapes call.
     pub tables: Tables,
-    /// `dx/dt` (nx outputs).
+    /// `dx/dt` (nx outputs); unused when `vehicle` is set.
     pub dynamics: Tape,
+    /// The built-in generic hypersonic vehicle: Eqs. (4)-(7) of Schmidt & Hermann for states
+    /// (h ft, V ft/s, gamma rad, W lb) and controls (alpha rad, phi), from `ascent-vehicle`.
+    pub vehicle: Option<VehicleParameters>,
     /// The integrand of the minimized objective (one output), if any.
     pub running: Option<Tape>,
     /// The endpoint part of the minimized objective (one output).
@@ -36,6 +48,17 @@ impl OcpModel for UserModel {
         self.nu
     }
     fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dxdt: &mut [D]) -> Result<(), RhsError> {
+        if let Some(vehicle) = &self.vehicle {
+            let (r, _) = state_rates(vehicle, [x[0], x[1], x[2], x[3]], [u[0], u[1]])
+                .map_err(|e| RhsError(e.to_string()))?;
+            dxdt[..4].copy_from_slice(&[
+                r.altitude_rate,
+                r.velocity_rate,
+                r.flight_path_angle_rate,
+                r.weight_rate,
+            ]);
+            return Ok(());
+        }
         self.dynamics
             .eval([std::slice::from_ref(&t), x, u], &self.tables, dxdt);
         Ok(())

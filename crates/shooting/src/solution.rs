@@ -43,10 +43,11 @@ pub struct OcpSolution {
     pub max_continuity_defect: f64,
     /// Largest violation of a variable bound, path or boundary constraint (scaled units).
     pub max_constraint_violation: f64,
-    /// The optimal controls re-integrated from s_0 with DOPRI5 at rtol = atol = 1e-10.
+    /// The optimal controls re-integrated with DOPRI5 at rtol = atol = 1e-10, each interval
+    /// from its node state (so an unstable system does not amplify round-off over the horizon).
     pub dense: DenseTrajectory,
-    /// Largest deviation of the re-integrated trajectory from the node states at the node
-    /// times, divided by the state scale.
+    /// Largest deviation of each interval's re-integration from the next node state, divided
+    /// by the state scale: the transcription's integration error.
     pub dense_deviation: f64,
     /// The SQP result (scaled NLP variables, multipliers, history, timings).
     pub sqp: SqpResult,
@@ -110,7 +111,7 @@ impl<M: OcpModel> Transcription<'_, M> {
         }
     }
 
-    /// Re-integrates the optimal controls from s_0 through all intervals.
+    /// Re-integrates the optimal controls interval by interval from the node states.
     fn reintegrate(&self, nodes: &NodeValues, samples: usize) -> (DenseTrajectory, f64) {
         let l = &self.layout;
         let nx = l.nx;
@@ -126,12 +127,9 @@ impl<M: OcpModel> Transcription<'_, M> {
             controls: Vec::new(),
         };
         let mut deviation: f64 = 0.0;
-        let mut x = nodes.states[0].clone();
         let sigmas: Vec<f64> = (0..=samples).map(|j| j as f64 / samples as f64).collect();
-        let mut current = nodes.clone();
         for k in 0..l.intervals {
-            current.states[k] = x.clone();
-            let (x0, p) = self.interval_point(&current, k);
+            let (x0, p) = self.interval_point(nodes, k);
             let Ok(traj) = sample_trajectory(
                 &self.interval_system(k),
                 &method,
@@ -158,7 +156,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 };
                 dense.controls.push(u);
             }
-            x = traj.states[samples][..nx].to_vec();
+            let x = &traj.states[samples][..nx];
             for ((xi, si), scale) in x.iter().zip(&nodes.states[k + 1]).zip(&self.scaling.state) {
                 deviation = deviation.max((xi - si).abs() / scale);
             }

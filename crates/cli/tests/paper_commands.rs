@@ -1,0 +1,103 @@
+//! The paper's commands through the binary: `vehicle`, `energy-state`, and the argument
+//! checks of `compare` (the full comparison runs in tests/ssto_regression.rs).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn ascent(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .current_dir(repo(""))
+        .output()
+        .expect("run the ascent binary")
+}
+
+#[test]
+fn vehicle_condition_report_is_consistent_json() {
+    let o = ascent(&[
+        "vehicle", "--h", "60000", "--v", "10000", "--alpha", "0.02", "--phi", "1", "--weight",
+        "150000",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
+    // Eq. (3): Isp = Th_installed / W_f-dot; Eq. (8): E = h + V^2/(2 g0)
+    assert!(
+        (f("isp_s") - f("thrust_installed_lb") / f("fuel_flow_lb_per_s")).abs() < 1e-6 * f("isp_s")
+    );
+    let g0 = 32.174049;
+    assert!((f("energy_height_ft") - (60000.0 + 1e8 / (2.0 * g0))).abs() < 1e-6);
+    // a negative angle of attack is accepted as a value
+    let o = ascent(&[
+        "vehicle", "--h", "60000", "--v", "10000", "--alpha", "-0.05", "--phi", "1",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+}
+
+#[test]
+fn vehicle_outside_its_validity_is_bad_input() {
+    let o = ascent(&[
+        "vehicle", "--h", "60000", "--v", "10000", "--alpha", "0.6", "--phi", "1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("alpha"), "{err}");
+}
+
+#[test]
+fn energy_state_analysis_writes_its_result() {
+    let dir = std::env::temp_dir().join(format!("ascent-es-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("es.json");
+    let o = ascent(&[
+        "energy-state",
+        "problems/ssto-energy-state.json",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let fuel = r["min_fuel"]["fuel_lb"].as_f64().unwrap();
+    let w = r["min_fuel"]["final_weight_lb"].as_f64().unwrap();
+    assert!(
+        (fuel + w - 300_000.0).abs() < 1e-6,
+        "fuel {fuel} + final weight {w}"
+    );
+    assert_eq!(r["time_scale"]["points"].as_array().unwrap().len(), 13);
+}
+
+#[test]
+fn energy_state_bad_file_is_bad_input() {
+    let dir = std::env::temp_dir().join(format!("ascent-es-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("bad.json");
+    std::fs::write(&p, r#"{"vehicle": "missing.json", "mision": {}}"#).unwrap();
+    let o = ascent(&["energy-state", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("mision"));
+}
+
+#[test]
+fn compare_rejects_an_unknown_problem() {
+    let o = ascent(&["compare", "--problems", "min-fuel,max-range"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("max-range"));
+}

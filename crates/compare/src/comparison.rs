@@ -1,0 +1,312 @@
+//! Both methods on both problems: the energy-state paths and the full-dynamic solutions
+//! (from the energy-state guess and from a plain guess), with the measured features.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use ascent_energy_state::{
+    energy_state_analysis, paper_data, EnergyStateOptions, EnergyStateResult, Mission,
+};
+use ascent_shooting::{solve, InitialGuess, OcpSolution};
+use serde::Serialize;
+
+use crate::ssto_problem::{energy_state_guess, load_ssto_problem};
+use crate::trajectory_features::{
+    final_climb, initial_segment, speed_leaving_floor, AscentSamples, FinalClimb, InitialSegment,
+};
+
+/// One of the paper's two problems.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum ProblemKind {
+    /// Maximize the final weight.
+    MinFuel,
+    /// Minimize the flight time (h >= the altitude floor).
+    MinTime,
+}
+
+impl ProblemKind {
+    /// The name used on the command line and in files: `min-fuel`, `min-time`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProblemKind::MinFuel => "min-fuel",
+            ProblemKind::MinTime => "min-time",
+        }
+    }
+
+    /// The problem file name: `ssto-min-fuel.json`, `ssto-min-time.json`.
+    pub fn file_name(&self) -> String {
+        format!("ssto-{}.json", self.name())
+    }
+
+    /// Parses `min-fuel` or `min-time`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim() {
+            "min-fuel" => Some(ProblemKind::MinFuel),
+            "min-time" => Some(ProblemKind::MinTime),
+            _ => None,
+        }
+    }
+}
+
+/// What to compare.
+#[derive(Clone, Debug)]
+pub struct CompareOptions {
+    /// Directory of `ssto-min-fuel.json` and `ssto-min-time.json` (the full-dynamic problems,
+    /// built-in vehicle; their vehicle is also the energy-state analysis's).
+    pub problem_dir: PathBuf,
+    /// The mission (the paper's by default); the problem files must fly the same.
+    pub mission: Mission,
+    /// Energy-state options.
+    pub energy_state: EnergyStateOptions,
+    /// The problems to run.
+    pub problems: Vec<ProblemKind>,
+}
+
+impl CompareOptions {
+    /// Both problems from the files in `problem_dir`, the paper's mission.
+    pub fn new(problem_dir: impl Into<PathBuf>) -> Self {
+        Self {
+            problem_dir: problem_dir.into(),
+            mission: Mission::default(),
+            energy_state: EnergyStateOptions::default(),
+            problems: vec![ProblemKind::MinFuel, ProblemKind::MinTime],
+        }
+    }
+}
+
+/// One full-dynamic solve (units in the names).
+#[derive(Clone, Debug, Serialize)]
+pub struct FullSolve {
+    /// `energy-state` or `linear`.
+    pub guess: String,
+    /// SQP status.
+    pub status: String,
+    /// Why it stopped.
+    pub message: String,
+    /// True for Converged or AcceptableLevel.
+    pub converged: bool,
+    pub iterations: usize,
+    pub solve_seconds: f64,
+    pub fuel_lb: f64,
+    pub time_s: f64,
+    pub final_weight_lb: f64,
+    /// Largest deviation of the DOPRI5 (1e-10) re-integration from the node states, divided
+    /// by the state scales (h 1e5 ft, V 1e4 ft/s, gamma 0.1 rad, W 1e5 lb).
+    pub reintegration_deviation: f64,
+    /// Largest continuity defect (scaled).
+    pub max_continuity_defect: f64,
+    /// Largest bound violation (scaled).
+    pub max_constraint_violation: f64,
+    /// The dense re-integrated trajectory.
+    pub trajectory: AscentSamples,
+    /// Controls along `trajectory`: alpha (rad).
+    pub alpha_rad: Vec<f64>,
+    /// Controls along `trajectory`: phi (-).
+    pub phi: Vec<f64>,
+}
+
+impl FullSolve {
+    fn from_solution(guess: &str, sol: &OcpSolution, seconds: f64, initial_weight: f64) -> Self {
+        let d = &sol.dense;
+        let col = |i: usize| d.states.iter().map(|x| x[i]).collect::<Vec<f64>>();
+        let final_weight = sol.states.last().map_or(f64::NAN, |x| x[3]);
+        let converged = matches!(
+            sol.status,
+            ascent_sqp::SqpStatus::Converged | ascent_sqp::SqpStatus::AcceptableLevel
+        );
+        FullSolve {
+            guess: guess.to_string(),
+            status: format!("{:?}", sol.status),
+            message: sol.message.clone(),
+            converged,
+            iterations: sol.iterations,
+            solve_seconds: seconds,
+            fuel_lb: initial_weight - final_weight,
+            time_s: sol.final_time,
+            final_weight_lb: final_weight,
+            reintegration_deviation: sol.dense_deviation,
+            max_continuity_defect: sol.max_continuity_defect,
+            max_constraint_violation: sol.max_constraint_violation,
+            trajectory: AscentSamples {
+                time: d.times.clone(),
+                altitude: col(0),
+                velocity: col(1),
+                flight_path_angle: col(2),
+                weight: col(3),
+            },
+            alpha_rad: d.controls.iter().map(|u| u[0]).collect(),
+            phi: d.controls.iter().map(|u| u[1]).collect(),
+        }
+    }
+}
+
+/// Measured features of the full solution that the paper describes in words.
+#[derive(Clone, Debug, Serialize)]
+pub struct Findings {
+    /// The final climb of the full solution.
+    pub final_climb: FinalClimb,
+    /// The first 60 s of the full solution.
+    pub initial_segment: InitialSegment,
+    /// Lowest altitude (ft) and the speed at which the solution leaves it (ft/s).
+    pub lowest_altitude_ft: f64,
+    pub speed_leaving_lowest_altitude_ft_per_s: f64,
+}
+
+/// Both methods on one problem, next to the paper.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProblemComparison {
+    pub problem: ProblemKind,
+    pub energy_state_fuel_lb: f64,
+    pub energy_state_time_s: f64,
+    pub energy_state_status: String,
+    /// The full-dynamic solves, energy-state guess first.
+    pub full: Vec<FullSolve>,
+    /// Index into `full` of the reported solution (the converged one with the best
+    /// objective), if any converged.
+    pub reported: Option<usize>,
+    pub findings: Option<Findings>,
+    pub paper_energy_state_fuel_lb: f64,
+    pub paper_energy_state_time_s: f64,
+    pub paper_full_fuel_lb: f64,
+    pub paper_full_time_s: f64,
+}
+
+impl ProblemComparison {
+    /// The reported full solution.
+    pub fn reported_solve(&self) -> Option<&FullSolve> {
+        self.reported.map(|i| &self.full[i])
+    }
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    pub vehicle_name: String,
+    /// Shooting intervals and integrator of each problem file, as text.
+    pub transcription: String,
+    pub energy_state_seconds: f64,
+    pub problems: Vec<ProblemComparison>,
+}
+
+/// Everything a comparison run produced.
+pub struct ComparisonRun {
+    /// The serializable comparison.
+    pub comparison: Comparison,
+    /// The energy-state analysis (for the figures and tables).
+    pub energy_state: EnergyStateResult,
+    /// The vehicle of the problem files.
+    pub vehicle: ascent_vehicle::VehicleParameters,
+}
+
+/// Runs the energy-state analysis and the full-dynamic solves.
+pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String> {
+    let ssto: Vec<_> = options
+        .problems
+        .iter()
+        .map(|kind| {
+            let file = options.problem_dir.join(kind.file_name());
+            load_ssto_problem(&file, &options.mission).map(|p| (*kind, p))
+        })
+        .collect::<Result<_, _>>()?;
+    let vehicle = ssto
+        .first()
+        .map(|(_, p)| p.vehicle.clone())
+        .ok_or("no problem to compare")?;
+    if let Some((kind, _)) = ssto.iter().find(|(_, p)| p.vehicle != vehicle) {
+        return Err(format!(
+            "{} uses other vehicle parameters than {}; the comparison needs one vehicle",
+            kind.file_name(),
+            ssto[0].0.file_name()
+        ));
+    }
+    let start = Instant::now();
+    let es = energy_state_analysis(&vehicle, &options.mission, &options.energy_state)
+        .map_err(|e| format!("energy-state analysis: {e}"))?;
+    let es_seconds = start.elapsed().as_secs_f64();
+    let paper = paper_data();
+    let mut problems = Vec::new();
+    let mut transcription = String::new();
+    for (kind, ssto_problem) in &ssto {
+        let kind = *kind;
+        let compiled = &ssto_problem.compiled;
+        let t = &compiled.options.transcription;
+        transcription = format!(
+            "{} intervals, {:?} controls, {:?}",
+            t.intervals, t.controls, t.integrator
+        );
+        let (path, es_guess, paper_es, paper_full) = match kind {
+            ProblemKind::MinFuel => (
+                &es.min_fuel,
+                &es.min_fuel_guess,
+                paper.energy_state_min_fuel,
+                paper.nlp_min_fuel,
+            ),
+            ProblemKind::MinTime => (
+                &es.min_time,
+                &es.min_time_guess,
+                paper.energy_state_min_time,
+                paper.nlp_min_time,
+            ),
+        };
+        let mut guesses: Vec<(&str, InitialGuess)> = Vec::new();
+        if let Some(g) = es_guess {
+            guesses.push(("energy-state", energy_state_guess(g, t.intervals)));
+        }
+        guesses.push(("file (linear)", compiled.guess.clone()));
+        let mut full = Vec::new();
+        for (name, guess) in &guesses {
+            let t = Instant::now();
+            let sol = solve(&compiled.problem, guess, &compiled.options, None)
+                .map_err(|e| format!("{} from the {name} guess: {e}", kind.name()))?;
+            full.push(FullSolve::from_solution(
+                name,
+                &sol,
+                t.elapsed().as_secs_f64(),
+                options.mission.initial_weight_lb,
+            ));
+        }
+        let objective = |f: &FullSolve| match kind {
+            ProblemKind::MinFuel => f.fuel_lb,
+            ProblemKind::MinTime => f.time_s,
+        };
+        let reported = full
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.converged)
+            .min_by(|a, b| objective(a.1).total_cmp(&objective(b.1)))
+            .map(|(i, _)| i);
+        let findings = reported.map(|i| {
+            let s = &full[i].trajectory;
+            let (speed, lowest) = speed_leaving_floor(s, 2_000.0);
+            Findings {
+                final_climb: final_climb(s),
+                initial_segment: initial_segment(s, 60.0),
+                lowest_altitude_ft: lowest,
+                speed_leaving_lowest_altitude_ft_per_s: speed,
+            }
+        });
+        problems.push(ProblemComparison {
+            problem: kind,
+            energy_state_fuel_lb: path.fuel_lb,
+            energy_state_time_s: path.time_s,
+            energy_state_status: format!("{:?}", path.status),
+            full,
+            reported,
+            findings,
+            paper_energy_state_fuel_lb: paper_es.0,
+            paper_energy_state_time_s: paper_es.1,
+            paper_full_fuel_lb: paper_full.0,
+            paper_full_time_s: paper_full.1,
+        });
+    }
+    Ok(ComparisonRun {
+        comparison: Comparison {
+            vehicle_name: vehicle.name.clone(),
+            transcription,
+            energy_state_seconds: es_seconds,
+            problems,
+        },
+        energy_state: es,
+        vehicle,
+    })
+}

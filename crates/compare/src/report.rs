@@ -1,0 +1,359 @@
+//! Writing the comparison: `comparison.json`, the figures, and `REPORT.md`, a report a reader
+//! can follow without running anything.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use ascent_energy_state::{time_scale_table_text, write_plots, EnergyStateResult};
+use ascent_vehicle::{aero_propulsive_forces, VehicleParameters};
+
+use crate::comparison::{Comparison, ProblemComparison, ProblemKind};
+use crate::figures::{
+    altitude_velocity_figure, energy_state_polyline, time_history_figure, HistoryPanel,
+};
+
+/// Files written by [`write_outputs`].
+#[derive(Clone, Debug, Default)]
+pub struct WrittenFiles {
+    pub files: Vec<PathBuf>,
+}
+
+/// Writes `comparison.json`, the figures into `figure_dir`, and the report to `report_file`
+/// (figures linked relative to the report).
+pub fn write_outputs(
+    comparison: &Comparison,
+    es: &EnergyStateResult,
+    vehicle: &VehicleParameters,
+    figure_dir: &Path,
+    report_file: &Path,
+    command: &str,
+) -> Result<WrittenFiles, String> {
+    std::fs::create_dir_all(figure_dir)
+        .map_err(|e| format!("cannot create {}: {e}", figure_dir.display()))?;
+    let mut out = WrittenFiles::default();
+    let json = serde_json::to_string_pretty(comparison).map_err(|e| e.to_string())?;
+    let json_file = figure_dir.join("comparison.json");
+    write_atomically(&json_file, &json)?;
+    out.files.push(json_file);
+    let es_files = write_plots(es, figure_dir).map_err(|e| format!("energy-state plots: {e}"))?;
+    out.files.extend(es_files.iter().cloned());
+    let mut figures: Vec<(String, PathBuf)> = Vec::new();
+    for p in &comparison.problems {
+        let Some(full) = p.reported_solve() else {
+            continue;
+        };
+        let (path, name, fig) = match p.problem {
+            ProblemKind::MinFuel => (&es.min_fuel, "fig6-min-fuel-trajectories.svg", "Fig. 6"),
+            ProblemKind::MinTime => (&es.min_time, "fig8-min-time-trajectories.svg", "Fig. 8"),
+        };
+        let file = figure_dir.join(name);
+        altitude_velocity_figure(
+            &file,
+            &format!(
+                "{fig} analog: {} trajectories (energy-state solid, full-dynamic dashed)",
+                p.problem.name()
+            ),
+            &es.envelope,
+            &energy_state_polyline(path),
+            &full.trajectory,
+        )
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+        figures.push((
+            format!("{fig} analog: {} trajectories", p.problem.name()),
+            file.clone(),
+        ));
+        out.files.push(file);
+        if p.problem == ProblemKind::MinFuel {
+            let file = figure_dir.join("fig7-min-fuel-time-histories.svg");
+            let panels = history_panels(full, vehicle);
+            time_history_figure(
+                &file,
+                "Fig. 7 analog: time histories along the full-dynamic minimum-fuel solution",
+                &full.trajectory.time,
+                &panels,
+            )
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+            figures.push((
+                "Fig. 7 analog: time histories along the minimum-fuel solution".into(),
+                file.clone(),
+            ));
+            out.files.push(file);
+        }
+    }
+    let report = report_markdown(comparison, es, &figures, &es_files, report_file, command);
+    write_atomically(report_file, &report)?;
+    out.files.push(report_file.to_path_buf());
+    Ok(out)
+}
+
+fn write_atomically(file: &Path, text: &str) -> Result<(), String> {
+    let tmp = file.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, file).map_err(|e| format!("cannot rename to {}: {e}", file.display()))
+}
+
+/// h, V, gamma, alpha, phi, W, axial acceleration and fuel flow along a full solution.
+fn history_panels(
+    full: &crate::comparison::FullSolve,
+    vehicle: &VehicleParameters,
+) -> Vec<HistoryPanel> {
+    let t = &full.trajectory;
+    let mut accel = Vec::new();
+    let mut fuel_flow = Vec::new();
+    for i in 0..t.time.len() {
+        match aero_propulsive_forces(
+            vehicle,
+            t.altitude[i],
+            t.velocity[i],
+            full.alpha_rad[i],
+            full.phi[i],
+        ) {
+            Ok(f) => {
+                accel.push((f.thrust_installed - f.drag) / t.weight[i]);
+                fuel_flow.push(f.fuel_flow);
+            }
+            Err(_) => {
+                accel.push(f64::NAN);
+                fuel_flow.push(f64::NAN);
+            }
+        }
+    }
+    let panel = |label: &str, values: Vec<f64>| HistoryPanel {
+        label: label.to_string(),
+        values,
+    };
+    vec![
+        panel("altitude h (ft)", t.altitude.clone()),
+        panel("velocity V (ft/s)", t.velocity.clone()),
+        panel("flight-path angle (rad)", t.flight_path_angle.clone()),
+        panel("angle of attack (rad)", full.alpha_rad.clone()),
+        panel("fuel equivalence ratio phi", full.phi.clone()),
+        panel("weight W (lb)", t.weight.clone()),
+        panel("axial acceleration (Th_inst - D)/W (g)", accel),
+        panel("fuel flow (lb/s)", fuel_flow),
+    ]
+}
+
+/// Change of the kinetic part V^2/(2 g0) of the energy height over the climb (ft).
+fn energy_kinetic_change(c: &crate::trajectory_features::FinalClimb) -> f64 {
+    c.energy_change_ft() - c.altitude_gain
+}
+
+fn relative(a: f64, b: f64) -> String {
+    format!("{:+.1}%", 100.0 * (a - b) / b)
+}
+
+fn relative_path(from: &Path, to: &Path) -> String {
+    let base = from.parent().unwrap_or(Path::new(""));
+    to.strip_prefix(base)
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| to.display().to_string())
+}
+
+fn results_table(r: &mut String, problems: &[ProblemComparison]) {
+    let _ = writeln!(r, "| problem | method | fuel burned (lb) | flight time (s) | paper fuel (lb) | paper time (s) | fuel vs paper | time vs paper |");
+    let _ = writeln!(r, "|---|---|---|---|---|---|---|---|");
+    for p in problems {
+        let _ = writeln!(
+            r,
+            "| {} | energy state | {:.0} | {:.0} | {:.0} | {:.0} | {} | {} |",
+            p.problem.name(),
+            p.energy_state_fuel_lb,
+            p.energy_state_time_s,
+            p.paper_energy_state_fuel_lb,
+            p.paper_energy_state_time_s,
+            relative(p.energy_state_fuel_lb, p.paper_energy_state_fuel_lb),
+            relative(p.energy_state_time_s, p.paper_energy_state_time_s),
+        );
+        match p.reported_solve() {
+            Some(f) => {
+                let _ = writeln!(
+                    r,
+                    "| {} | full dynamic | {:.0} | {:.0} | {:.0} | {:.0} | {} | {} |",
+                    p.problem.name(),
+                    f.fuel_lb,
+                    f.time_s,
+                    p.paper_full_fuel_lb,
+                    p.paper_full_time_s,
+                    relative(f.fuel_lb, p.paper_full_fuel_lb),
+                    relative(f.time_s, p.paper_full_time_s),
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    r,
+                    "| {} | full dynamic | not converged | | {:.0} | {:.0} | | |",
+                    p.problem.name(),
+                    p.paper_full_fuel_lb,
+                    p.paper_full_time_s
+                );
+            }
+        }
+    }
+    let _ = writeln!(r);
+    let _ = writeln!(
+        r,
+        "Difference between the two methods (full dynamic relative to energy state):"
+    );
+    let _ = writeln!(r);
+    let _ = writeln!(
+        r,
+        "| problem | fuel, this project | fuel, paper | time, this project | time, paper |"
+    );
+    let _ = writeln!(r, "|---|---|---|---|---|");
+    for p in problems {
+        if let Some(f) = p.reported_solve() {
+            let _ = writeln!(
+                r,
+                "| {} | {} | {} | {} | {} |",
+                p.problem.name(),
+                relative(f.fuel_lb, p.energy_state_fuel_lb),
+                relative(p.paper_full_fuel_lb, p.paper_energy_state_fuel_lb),
+                relative(f.time_s, p.energy_state_time_s),
+                relative(p.paper_full_time_s, p.paper_energy_state_time_s),
+            );
+        }
+    }
+    let _ = writeln!(r);
+}
+
+fn solves_table(r: &mut String, problems: &[ProblemComparison]) {
+    let _ = writeln!(r, "| problem | initial guess | status | SQP iterations | solve time (s) | fuel (lb) | time (s) | re-integration deviation | continuity defect |");
+    let _ = writeln!(r, "|---|---|---|---|---|---|---|---|---|");
+    for p in problems {
+        for f in &p.full {
+            let _ = writeln!(
+                r,
+                "| {} | {} | {} | {} | {:.1} | {:.0} | {:.1} | {:.1e} | {:.1e} |",
+                p.problem.name(),
+                f.guess,
+                f.status,
+                f.iterations,
+                f.solve_seconds,
+                f.fuel_lb,
+                f.time_s,
+                f.reintegration_deviation,
+                f.max_continuity_defect
+            );
+        }
+    }
+    let _ = writeln!(r);
+}
+
+fn findings(r: &mut String, problems: &[ProblemComparison]) {
+    for p in problems {
+        let Some(fd) = &p.findings else {
+            let _ = writeln!(
+                r,
+                "- {}: no converged full-dynamic solution, so its features are not measured.",
+                p.problem.name()
+            );
+            continue;
+        };
+        let c = &fd.final_climb;
+        let zoom = c.energy_per_altitude.abs() < 0.5;
+        match p.problem {
+            ProblemKind::MinFuel => {
+                let kinetic_share = -(energy_kinetic_change(c)) / c.altitude_gain;
+                let _ = writeln!(
+                    r,
+                    "- Minimum fuel, terminal climb: the final climb starts at h = {:.0} ft, V = {:.0} ft/s (t = {:.0} s) and gains {:.0} ft; the energy height changes by {:.1}% of its final value over it; kinetic energy pays for {:.0}% of the altitude gained. Paper: a zoom at nearly constant energy from about 145,000 ft and 24,600 ft/s. {}",
+                    c.start_altitude,
+                    c.start_velocity,
+                    c.start_time,
+                    c.altitude_gain,
+                    100.0 * c.relative_energy_change,
+                    100.0 * kinetic_share.max(0.0),
+                    if zoom {
+                        "This holds for this vehicle."
+                    } else {
+                        "This holds only in part for this vehicle: the climb starts at nearly the paper's speed and the energy height changes by only a few percent, but the engine keeps thrusting and pays for most of the altitude, so it is a powered climb rather than a constant-energy zoom."
+                    }
+                );
+                let s = &fd.initial_segment;
+                let _ = writeln!(
+                    r,
+                    "- Minimum fuel, start: over the first {:.0} s the altitude changes by {:.0} ft while the energy height changes by {:.0} ft. Paper: no initial zoom in the full solution. {}",
+                    s.window,
+                    s.altitude_change,
+                    s.energy_change,
+                    if s.energy_change.abs() > 0.5 * s.altitude_change.abs() { "This holds: the early climb is paid for by the engine (no constant-energy zoom)." } else { "This does not hold: the start is close to a constant-energy zoom." }
+                );
+            }
+            ProblemKind::MinTime => {
+                let floor = 20_000.0;
+                let reaches_floor = fd.lowest_altitude_ft <= floor + 2_000.0;
+                let _ = writeln!(
+                    r,
+                    "- Minimum time: the lowest altitude is {:.0} ft (floor {floor:.0} ft); the solution leaves it at V = {:.0} ft/s; the final climb starts at h = {:.0} ft, V = {:.0} ft/s and the energy height changes by {:.1}% of its final value over it. Paper: rapid descent to the 20,000 ft floor, acceleration to about 15,000 ft/s, steep climb, terminal zoom. {}",
+                    fd.lowest_altitude_ft,
+                    fd.speed_leaving_lowest_altitude_ft_per_s,
+                    c.start_altitude,
+                    c.start_velocity,
+                    100.0 * c.relative_energy_change,
+                    if reaches_floor {
+                        "The descent to the floor holds."
+                    } else {
+                        "This does not hold for this vehicle: it never descends to the floor; with the combustor-pressure limit the thrust no longer grows with density at low altitude (docs/vehicle-model.md), so the fastest ascent climbs while it accelerates, under full throttle, until the weight reaches its lower bound of 50,000 lb."
+                    }
+                );
+            }
+        }
+    }
+    let _ = writeln!(r);
+}
+
+fn report_markdown(
+    comparison: &Comparison,
+    es: &EnergyStateResult,
+    figures: &[(String, PathBuf)],
+    es_files: &[PathBuf],
+    report_file: &Path,
+    command: &str,
+) -> String {
+    let mut r = String::new();
+    let _ = writeln!(
+        r,
+        "# Energy-state vs full-dynamic ascents of the generic scramjet vehicle\n"
+    );
+    let _ = writeln!(r, "Generated by `{command}`; do not edit by hand. Reproduces the comparison of Schmidt & Hermann (JGCD 1998, Figs. 6-8) with this project's vehicle `{}` (docs/vehicle-model.md), the energy-state method (docs/energy-state.md) and multiple shooting ({}) with the SQP solver (docs/shooting.md, docs/sqp.md), problems `problems/ssto-min-fuel.json` and `problems/ssto-min-time.json`. Paper values: validation/reference/paper-reported-results.json.\n", comparison.vehicle_name, comparison.transcription);
+    let _ = writeln!(r, "Mission: h = 38,000 ft, V = 5,800 ft/s, W = 300,000 lb to h = 200,000 ft, V = 25,000 ft/s; flight-path angles free; free final time; h >= 20,000 ft at every node; energy-state weight W0 = 150,000 lb.\n");
+    let _ = writeln!(r, "## Fuel and time\n");
+    results_table(&mut r, &comparison.problems);
+    let _ = writeln!(r, "## Full-dynamic solves\n");
+    let _ = writeln!(r, "Each problem is solved from the energy-state path as initial guess and from the problem file's own guess (states linear in time from the initial to the final condition, alpha = 0.03 rad, phi = 0.6). The reported solution is the converged one with the better objective. The re-integration deviation is the largest difference between a node state and the DOPRI5 re-integration (rtol = atol = 1e-10) of the optimal controls over the interval before it, started from the previous node, divided by the state scales (h 1e5 ft, V 1e4 ft/s, gamma 0.1 rad, W 1e5 lb): the integration error of the transcription's RK4 steps.\n");
+    solves_table(&mut r, &comparison.problems);
+    let _ = writeln!(r, "## The paper's findings, measured\n");
+    findings(&mut r, &comparison.problems);
+    let _ = writeln!(r, "## Time-scale analysis (Tables 2-3 analogs)\n");
+    let _ = writeln!(
+        r,
+        "```text\n{}\n```\n",
+        time_scale_table_text(&es.time_scale)
+    );
+    let c = &es.time_scale.conclusions;
+    let _ = writeln!(r, "- Smallest best separation ratio over the 13 points: {:.1} (paper's Table 2: {:.1}); points without a tenfold separation: {:?} (paper: {:?}).", c.min_best_separation_ratio, c.paper_min_best_separation_ratio, c.points_without_tenfold_separation, c.paper_points_without_tenfold_separation);
+    let _ = writeln!(r, "- Points where the weight is faster than the energy (minimum times, Table 3): {:?} (paper: {:?}).\n", c.points_weight_faster_than_energy_minima, c.paper_points_weight_faster_than_energy_minima);
+    let _ = writeln!(r, "## Figures\n");
+    for (caption, file) in figures {
+        let _ = writeln!(
+            r,
+            "### {caption}\n\n![{caption}]({})\n",
+            relative_path(report_file, file)
+        );
+    }
+    for file in es_files {
+        let name = file
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let _ = writeln!(
+            r,
+            "### Energy-state figure `{name}`\n\n![{name}]({})\n",
+            relative_path(report_file, file)
+        );
+    }
+    let _ = writeln!(r, "## Why the numbers differ from the paper\n");
+    let _ = writeln!(r, "The paper's vehicle data (its Ref. 6) is not public; this vehicle is the project's own model of the same class (docs/vehicle-model.md), calibrated to what the paper states (300,000 lb, 150 ft, propulsive coefficients, Isp levels, about 5 g at the start, the envelope points). The absolute fuel and time therefore differ; what is compared is the agreement between the two methods and the qualitative shape of the trajectories. The differences per problem are in the tables above, with signs.");
+    r
+}

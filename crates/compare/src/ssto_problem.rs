@@ -1,0 +1,94 @@
+//! The paper's two full-dynamic problems, read from their problem files
+//! (`problems/ssto-min-fuel.json`, `problems/ssto-min-time.json`, built-in vehicle), and the
+//! energy-state path as their initial guess.
+
+use std::path::Path;
+
+use ascent_energy_state::{InitialGuess as EnergyStateGuess, Mission};
+use ascent_problem::{load_problem, CompiledProblem};
+use ascent_shooting::{Bounds, InitialGuess};
+use ascent_vehicle::VehicleParameters;
+
+/// A compiled SSTO problem with its vehicle and the mission it flies.
+pub struct SstoProblem {
+    /// The compiled problem file (problem, plain guess, solve options).
+    pub compiled: CompiledProblem,
+    /// The built-in vehicle of the file.
+    pub vehicle: VehicleParameters,
+}
+
+/// Loads an SSTO problem file and checks that it uses the built-in vehicle and flies
+/// `mission` (the same boundary conditions and altitude floor as the energy-state analysis).
+pub fn load_ssto_problem(file: &Path, mission: &Mission) -> Result<SstoProblem, String> {
+    let compiled = load_problem(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let vehicle = compiled.problem.model.vehicle.clone().ok_or_else(|| {
+        format!(
+            "{}: model.builtin must be \"generic-hypersonic-vehicle\" for the comparison",
+            file.display()
+        )
+    })?;
+    let b = &compiled.problem.bounds;
+    let fixed =
+        |bounds: &Bounds, i: usize| (bounds.lower[i] == bounds.upper[i]).then_some(bounds.lower[i]);
+    let checks = [
+        (
+            "initial h",
+            fixed(&b.initial_state, 0),
+            mission.initial_altitude_ft,
+        ),
+        (
+            "initial V",
+            fixed(&b.initial_state, 1),
+            mission.initial_velocity_ft_per_s,
+        ),
+        (
+            "initial W",
+            fixed(&b.initial_state, 3),
+            mission.initial_weight_lb,
+        ),
+        (
+            "final h",
+            fixed(&b.final_state, 0),
+            mission.final_altitude_ft,
+        ),
+        (
+            "final V",
+            fixed(&b.final_state, 1),
+            mission.final_velocity_ft_per_s,
+        ),
+        (
+            "lowest h",
+            Some(b.state.lower[0]),
+            mission.altitude_floor_ft,
+        ),
+    ];
+    for (what, file_value, mission_value) in checks {
+        if file_value != Some(mission_value) {
+            return Err(format!(
+                "{}: {what} is {file_value:?} but the energy-state mission has {mission_value}; make them equal",
+                file.display()
+            ));
+        }
+    }
+    Ok(SstoProblem { compiled, vehicle })
+}
+
+/// The energy-state path as a trajectory guess for `intervals` shooting intervals: states
+/// sampled at the node times, each interval's control at the interval's midpoint (a
+/// piecewise-constant control then follows the path's average over the interval).
+pub fn energy_state_guess(guess: &EnergyStateGuess, intervals: usize) -> InitialGuess {
+    let tf = guess.time_s.last().copied().unwrap_or(0.0);
+    let n = intervals.max(1);
+    let dt = tf / n as f64;
+    let times: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let states = times.iter().map(|&t| guess.sample(t).0.to_vec()).collect();
+    let controls = times
+        .iter()
+        .map(|&t| guess.sample((t + 0.5 * dt).min(tf)).1.to_vec())
+        .collect();
+    InitialGuess::Trajectory {
+        times,
+        states,
+        controls,
+    }
+}

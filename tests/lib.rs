@@ -1,0 +1,1 @@
+//! Cross-crate integration and regression tests live in this package's test targets.

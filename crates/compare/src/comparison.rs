@@ -250,7 +250,10 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
         };
         let mut guesses: Vec<(&str, InitialGuess)> = Vec::new();
         if let Some(g) = es_guess {
-            guesses.push(("energy-state", energy_state_guess(g, t.intervals)));
+            guesses.push((
+                "energy-state",
+                energy_state_guess(g, t.intervals, &ssto_problem.vehicle),
+            ));
         }
         guesses.push(("file (linear)", compiled.guess.clone()));
         let mut full = Vec::new();

@@ -323,6 +323,30 @@ fn report_markdown(
     let _ = writeln!(r, "## Full-dynamic solves\n");
     let _ = writeln!(r, "Each problem is solved from the energy-state path as initial guess and from the problem file's own guess (states linear in time from the initial to the final condition, alpha = 0.03 rad, phi = 0.6). The reported solution is the converged one with the better objective. The re-integration deviation is the largest difference between a node state and the DOPRI5 re-integration (rtol = atol = 1e-10) of the optimal controls over the interval before it, started from the previous node, divided by the state scales (h 1e5 ft, V 1e4 ft/s, gamma 0.1 rad, W 1e5 lb): the integration error of the transcription's RK4 steps.\n");
     solves_table(&mut r, &comparison.problems);
+    for p in &comparison.problems {
+        let converged: Vec<_> = p.full.iter().filter(|f| f.converged).collect();
+        if converged.len() >= 2 {
+            let (a, b) = (converged[0], converged[1]);
+            let _ = writeln!(
+                r,
+                "- {}: the solves from the {} and the {} guess end {:.2}% apart in fuel and {:.1}% in time.",
+                p.problem.name(),
+                a.guess,
+                b.guess,
+                100.0 * (a.fuel_lb - b.fuel_lb).abs() / b.fuel_lb,
+                100.0 * (a.time_s - b.time_s).abs() / b.time_s
+            );
+        } else {
+            let _ = writeln!(
+                r,
+                "- {}: {} of {} solves converged.",
+                p.problem.name(),
+                converged.len(),
+                p.full.len()
+            );
+        }
+    }
+    let _ = writeln!(r);
     let _ = writeln!(r, "## The paper's findings, measured\n");
     findings(&mut r, &comparison.problems);
     let _ = writeln!(r, "## Time-scale analysis (Tables 2-3 analogs)\n");

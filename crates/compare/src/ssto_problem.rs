@@ -4,7 +4,9 @@
 
 use std::path::Path;
 
-use ascent_energy_state::{InitialGuess as EnergyStateGuess, Mission};
+use ascent_energy_state::{
+    required_lift, solve_alpha_for_lift, AlphaSolution, InitialGuess as EnergyStateGuess, Mission,
+};
 use ascent_problem::{load_problem, CompiledProblem};
 use ascent_shooting::{Bounds, InitialGuess};
 use ascent_vehicle::VehicleParameters;
@@ -74,9 +76,16 @@ pub fn load_ssto_problem(file: &Path, mission: &Mission) -> Result<SstoProblem, 
 }
 
 /// The energy-state path as a trajectory guess for `intervals` shooting intervals: states
-/// sampled at the node times, each interval's control at the interval's midpoint (a
-/// piecewise-constant control then follows the path's average over the interval).
-pub fn energy_state_guess(guess: &EnergyStateGuess, intervals: usize) -> InitialGuess {
+/// sampled at the node times; each interval's throttle at the interval's midpoint and its
+/// angle of attack the one that holds the flight-path angle (gamma-dot = 0, Eq. 6 with the
+/// node's weight). The path's own alpha flies the zooms' pull-ups and push-overs, which a
+/// control held over a whole interval (about 10 s) overshoots into the model's invalid
+/// region; holding gamma lets every interval integrate, and the nodes carry the path's shape.
+pub fn energy_state_guess(
+    guess: &EnergyStateGuess,
+    intervals: usize,
+    vehicle: &VehicleParameters,
+) -> InitialGuess {
     let tf = guess.time_s.last().copied().unwrap_or(0.0);
     let n = intervals.max(1);
     let dt = tf / n as f64;
@@ -84,7 +93,18 @@ pub fn energy_state_guess(guess: &EnergyStateGuess, intervals: usize) -> Initial
     let states = times.iter().map(|&t| guess.sample(t).0.to_vec()).collect();
     let controls = times
         .iter()
-        .map(|&t| guess.sample((t + 0.5 * dt).min(tf)).1.to_vec())
+        .map(|&t| {
+            let ([h, v, gamma, w], [alpha, _]) = guess.sample(t);
+            let phi = guess.sample((t + 0.5 * dt).min(tf)).1[1];
+            let need = required_lift(vehicle, h, v, gamma, 0.0, w);
+            let alpha = match solve_alpha_for_lift(vehicle, h, v, phi, need) {
+                Ok(AlphaSolution::Root(a)) => a,
+                Ok(AlphaSolution::LiftExceedsRequiredAtAlphaMin) => vehicle.alpha_min_rad,
+                Ok(AlphaSolution::LiftBelowRequiredAtAlphaMax) => vehicle.alpha_max_rad,
+                Err(_) => alpha,
+            };
+            vec![alpha, phi]
+        })
         .collect();
     InitialGuess::Trajectory {
         times,

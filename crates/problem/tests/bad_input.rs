@@ -405,19 +405,50 @@ fn objective_forms() {
 }
 
 #[test]
-fn builtin_models_are_not_available_yet() {
-    let text = GOOD.replacen(
-        "\"model\": {",
-        "\"model\": {\"builtin\": \"generic-hypersonic-vehicle\", \"parameters\": \"problems/vehicles/generic-hypersonic.json\",",
-        1,
-    );
-    let e = compile(&text).unwrap_err();
+fn builtin_vehicle_problems_are_checked() {
+    let with_model =
+        |model: &str| GOOD.replacen("\"model\": {", &format!("\"model\": {{{model}"), 1);
+    // An unknown built-in name.
+    let e = compile(&with_model("\"builtin\": \"space-shuttle\",")).unwrap_err();
     assert_eq!(e.path, "model.builtin");
-    assert!(
-        e.message
-            .contains("built-in model 'generic-hypersonic-vehicle' is not available yet"),
-        "{e}"
-    );
+    assert!(e.message.contains("generic-hypersonic-vehicle"), "{e}");
+    // The vehicle needs its own state names; this file's user model has others.
+    let e = compile(&with_model("\"builtin\": \"generic-hypersonic-vehicle\",")).unwrap_err();
+    assert_eq!(e.path, "model.states");
+    assert!(e.message.contains("\"h\", \"V\", \"gamma\", \"W\""), "{e}");
+    // A parameter file that does not exist.
+    let e = compile(&with_model(
+        "\"builtin\": \"generic-hypersonic-vehicle\", \"parameters\": \"no/such/vehicle.json\",",
+    ))
+    .unwrap_err();
+    assert_eq!(e.path, "model.parameters");
+    assert!(e.message.contains("no/such/vehicle.json"), "{e}");
+    // Parameters without a built-in model.
+    let e = compile(&with_model("\"parameters\": {},")).unwrap_err();
+    assert_eq!(e.path, "model.parameters");
+}
+
+#[test]
+fn the_ssto_problem_files_load_with_the_builtin_vehicle() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems");
+    for name in ["ssto-min-fuel.json", "ssto-min-time.json"] {
+        let p = ascent_problem::load_problem(&dir.join(name)).unwrap();
+        let vehicle = p.problem.model.vehicle.as_ref().expect("built-in vehicle");
+        assert_eq!(vehicle.gross_weight_lb, 300_000.0);
+        assert_eq!(p.problem.bounds.initial_state.lower[0], 38_000.0);
+        assert_eq!(p.problem.bounds.final_state.upper[1], 25_000.0);
+    }
+    // dynamics next to a built-in model is an error naming the field
+    let text = std::fs::read_to_string(dir.join("ssto-min-fuel.json"))
+        .unwrap()
+        .replacen(
+            "\"controls\": [",
+            "\"dynamics\": {\"h\": \"V\"}, \"controls\": [",
+            1,
+        );
+    let file = ascent_problem::parse_problem_file(&text).unwrap();
+    let e = ascent_problem::compile_problem(&file, &dir).unwrap_err();
+    assert_eq!(e.path, "model.dynamics");
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! Exit codes: 0 converged (or a valid file for `check`), 1 an output could not be
 //! written, 2 bad input, 3-8 one per solver failure status (see [`exit_code`]).
 
+mod bench;
 mod check;
 mod compare;
 mod energy_state;
@@ -61,6 +62,19 @@ enum Command {
         /// (e.g. validation/baselines/ssto.json).
         #[arg(long)]
         write_baselines: Option<PathBuf>,
+    },
+    /// Solve problem files repeatedly and print iterations, median wall time, time per
+    /// iteration and the SQP time split as a Markdown table.
+    Bench {
+        /// Problem files.
+        #[arg(required = true)]
+        problems: Vec<PathBuf>,
+        /// Comma-separated interval counts overriding the files' (e.g. 25,50,100,200,400).
+        #[arg(long)]
+        intervals: Option<String>,
+        /// Solves per problem and N (the median wall time is reported).
+        #[arg(long, default_value_t = 3)]
+        repeat: usize,
     },
     /// Energy-state analysis: envelope, time-scale tables, min-fuel and min-time paths.
     EnergyState {
@@ -127,6 +141,15 @@ fn main() -> ExitCode {
             output,
             plots,
         } => energy_state::run(&problem, output, plots),
+        Command::Bench {
+            problems,
+            intervals,
+            repeat,
+        } => bench::run(&bench::BenchArgs {
+            problems,
+            intervals,
+            repeat,
+        }),
         Command::Vehicle {
             h,
             v,

@@ -101,3 +101,35 @@ fn compare_rejects_an_unknown_problem() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("max-range"));
 }
+
+#[test]
+fn bench_prints_a_table_and_rejects_bad_interval_lists() {
+    let o = ascent(&[
+        "bench",
+        "problems/benchmarks/brachistochrone.json",
+        "--intervals",
+        "10,20",
+        "--repeat",
+        "1",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    let rows: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("| brachistochrone"))
+        .collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    assert!(rows.iter().all(|r| r.contains("Converged")), "{out}");
+    let o = ascent(&[
+        "bench",
+        "problems/benchmarks/brachistochrone.json",
+        "--intervals",
+        "10,x",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -80,7 +80,31 @@ pub fn write_outputs(
             out.files.push(file);
         }
     }
-    let report = report_markdown(comparison, es, &figures, &es_files, report_file, command);
+    let peaks: Vec<(ProblemKind, f64)> = comparison
+        .problems
+        .iter()
+        .filter_map(|p| {
+            let full = p.reported_solve()?;
+            let accel = &history_panels(full, vehicle)[6].values;
+            Some((
+                p.problem,
+                accel
+                    .iter()
+                    .copied()
+                    .filter(|a| a.is_finite())
+                    .fold(f64::NEG_INFINITY, f64::max),
+            ))
+        })
+        .collect();
+    let report = report_markdown(
+        comparison,
+        es,
+        &figures,
+        &es_files,
+        report_file,
+        command,
+        &peaks,
+    );
     write_atomically(report_file, &report)?;
     out.files.push(report_file.to_path_buf());
     Ok(out)
@@ -310,6 +334,7 @@ fn report_markdown(
     es_files: &[PathBuf],
     report_file: &Path,
     command: &str,
+    peak_acceleration_g: &[(ProblemKind, f64)],
 ) -> String {
     let mut r = String::new();
     let _ = writeln!(
@@ -378,6 +403,16 @@ fn report_markdown(
         );
     }
     let _ = writeln!(r, "## Why the numbers differ from the paper\n");
-    let _ = writeln!(r, "The paper's vehicle data (its Ref. 6) is not public; this vehicle is the project's own model of the same class (docs/vehicle-model.md), calibrated to what the paper states (300,000 lb, 150 ft, propulsive coefficients, Isp levels, about 5 g at the start, the envelope points). The absolute fuel and time therefore differ; what is compared is the agreement between the two methods and the qualitative shape of the trajectories. The differences per problem are in the tables above, with signs.");
+    let _ = writeln!(r, "The paper's vehicle data (its Ref. 6) is not public; this vehicle is the project's own model of the same class (docs/vehicle-model.md), calibrated to what the paper states (300,000 lb, 150 ft, propulsive coefficients, Isp levels, about 5 g at the start, the envelope points). The absolute fuel and time therefore differ; what is compared is the agreement between the two methods and the qualitative shape of the trajectories. The differences per problem are in the tables above, with signs.\n");
+    let _ = writeln!(r, "Measured reasons:\n");
+    for (kind, peak) in peak_acceleration_g {
+        let _ = writeln!(r, "- The full-dynamic {} solution reaches an axial acceleration (Th_installed - D)/W of {peak:.1} g (the paper: about 5 g at the lower speeds). This vehicle's thrust still grows with air density below the combustor-pressure limit, so fast accelerations at low altitude are cheap; the flight times are correspondingly shorter than the paper's.", kind.name());
+    }
+    let carried = es.mission.initial_weight_lb - 50_000.0;
+    if es.min_time.fuel_lb > carried {
+        let _ = writeln!(r, "- The energy-state minimum-time path burns {:.0} lb at the fixed weight W0 = {:.0} lb of Eq. (9), more than the {carried:.0} lb the vehicle carries above the 50,000 lb lower weight bound of the full-dynamic problems (Table 1's range); the full-dynamic solution is limited by that bound and burns exactly {carried:.0} lb.", es.min_time.fuel_lb, es.mission.energy_state_weight_lb);
+    }
+    let c = &es.time_scale.conclusions;
+    let _ = writeln!(r, "- Time-scale separation (the energy-state method's premise): the envelope points where no angle of attack separates t_h and t_gamma tenfold from t_E and t_W are {:?} for this vehicle and {:?} in the paper's own Table 2 rows; where the separation is weak the energy-state path is a poorer approximation of the full solution.", c.points_without_tenfold_separation, c.paper_points_without_tenfold_separation);
     r
 }

@@ -65,7 +65,39 @@ fn panels(
     Ok(())
 }
 
-/// Writes `states.svg` and `controls.svg` into `dir` (created if missing).
+/// Altitude against speed (the vehicle problems' trajectory plot): the dense trajectory as a
+/// line, the nodes as dots.
+fn altitude_velocity(path: &Path, title: &str, r: &ResultFile, h: usize, v: usize) -> PlotResult {
+    let pick = |s: &[Vec<f64>]| -> Vec<(f64, f64)> {
+        s.iter()
+            .map(|x| (x[v], x[h]))
+            .filter(|(a, b)| a.is_finite() && b.is_finite())
+            .collect()
+    };
+    let (line, dots) = (pick(&r.dense.states), pick(&r.nodes.states));
+    let (x0, x1) = range(line.iter().chain(&dots).map(|p| p.0));
+    let (y0, y1) = range(line.iter().chain(&dots).map(|p| p.1));
+    let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{title}: altitude vs velocity"), ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(format!("{} [{}]", r.states[v].name, r.states[v].unit))
+        .y_desc(format!("{} [{}]", r.states[h].name, r.states[h].unit))
+        .draw()?;
+    chart.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))?;
+    chart.draw_series(dots.into_iter().map(|p| Circle::new(p, 2, RED.filled())))?;
+    root.present()?;
+    Ok(())
+}
+
+/// Writes `states.svg` and `controls.svg` into `dir` (created if missing), and
+/// `altitude-velocity.svg` when the problem has states named `h` and `V` (the vehicle).
 pub fn write_plots(dir: &Path, r: &ResultFile) -> PlotResult {
     std::fs::create_dir_all(dir)?;
     let zip = |t: &[f64], v: &[Vec<f64>]| -> Vec<(f64, Vec<f64>)> {
@@ -87,6 +119,10 @@ pub fn write_plots(dir: &Path, r: &ResultFile) -> PlotResult {
             &zip(&r.dense.times, &r.dense.controls),
             &zip(&r.nodes.times, &r.nodes.controls),
         )?;
+    }
+    let index = |name: &str| r.states.iter().position(|s| s.name == name);
+    if let (Some(h), Some(v)) = (index("h"), index("V")) {
+        altitude_velocity(&dir.join("altitude-velocity.svg"), &title, r, h, v)?;
     }
     Ok(())
 }

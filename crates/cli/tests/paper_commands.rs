@@ -133,3 +133,38 @@ fn bench_prints_a_table_and_rejects_bad_interval_lists() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn vehicle_problem_plots_include_altitude_against_velocity() {
+    // a 5-interval, 3-iteration run is enough to write the plots
+    let dir = std::env::temp_dir().join(format!("ascent-ssto-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(repo("problems/ssto-min-fuel.json"))
+        .unwrap()
+        .replace("\"intervals\": 50", "\"intervals\": 5")
+        .replace("\"max_iterations\": 500", "\"max_iterations\": 3")
+        .replace(
+            "\"vehicles/generic-hypersonic.json\"",
+            &format!("{:?}", repo("problems/vehicles/generic-hypersonic.json")),
+        );
+    let p = dir.join("short.json");
+    std::fs::write(&p, text).unwrap();
+    let plots = dir.join("plots");
+    let o = ascent(&[
+        "solve",
+        p.to_str().unwrap(),
+        "-o",
+        dir.join("r.json").to_str().unwrap(),
+        "--plots",
+        plots.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(3..=8)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for f in ["states.svg", "controls.svg", "altitude-velocity.svg"] {
+        let svg = std::fs::read_to_string(plots.join(f)).unwrap_or_else(|_| panic!("{f} written"));
+        assert!(svg.contains("<svg"), "{f}");
+    }
+}

@@ -889,6 +889,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         acceptable_stationarity_tolerance: s.acceptable_tolerance,
         acceptable_complementarity_tolerance: s.acceptable_tolerance,
         acceptable_iterations: s.acceptable_iterations,
+        nonmonotone_memory: s.nonmonotone_memory,
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,
         ..Default::default()

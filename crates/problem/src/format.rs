@@ -328,6 +328,9 @@ pub struct SolverSpec {
     pub acceptable_tolerance: f64,
     /// Consecutive acceptable iterates that stop the solve (default 15; 0 disables).
     pub acceptable_iterations: usize,
+    /// Non-monotone line search memory: steps are accepted against the largest merit of the
+    /// last this many iterates (default 1, monotone).
+    pub nonmonotone_memory: usize,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -342,6 +345,7 @@ impl Default for SolverSpec {
             tolerance: 1e-8,
             acceptable_tolerance: 1e-6,
             acceptable_iterations: 15,
+            nonmonotone_memory: 1,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

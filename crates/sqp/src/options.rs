@@ -48,6 +48,10 @@ pub struct SqpOptions {
     pub min_step: f64,
     /// Try a second-order correction when the full step is rejected (default true).
     pub second_order_correction: bool,
+    /// Non-monotone line search memory M (Grippo, Lampariello & Lucidi 1986): a step is
+    /// accepted against the largest merit, at the current penalty, of the last M iterates;
+    /// 1 is the monotone Armijo search (default 1).
+    pub nonmonotone_memory: usize,
     /// Initial l1 penalty parameter of the merit function (default 1.0).
     pub initial_penalty: f64,
     /// Elastic-mode l1 penalty on the constraint slacks, the least value used when a QP
@@ -83,6 +87,7 @@ impl Default for SqpOptions {
             backtracking_factor: 0.5,
             min_step: 1e-10,
             second_order_correction: true,
+            nonmonotone_memory: 1,
             initial_penalty: 1.0,
             elastic_penalty: 1e3,
             elastic_penalty_max: 1e8,
@@ -154,6 +159,12 @@ impl SqpOptions {
                     "= {} is below options.elastic_penalty = {}; raise it",
                     self.elastic_penalty_max, self.elastic_penalty
                 ),
+            ));
+        }
+        if self.nonmonotone_memory == 0 {
+            return Err(InputError::new(
+                "nonmonotone_memory",
+                "must be at least 1 (1 = monotone line search)",
             ));
         }
         if self.qp_max_iterations == 0 {

@@ -130,6 +130,7 @@ impl Sqp {
 /// iteration), so that an early spike in the multipliers does not keep steps short.
 const PENALTY_DECREASE_RATIO: f64 = 10.0;
 
+/// Iterates whose merit the non-monotone line search may not exceed (1 = monotone).
 /// State of one solve.
 struct Run<'a> {
     st: &'a NlpStructure,
@@ -587,6 +588,8 @@ impl<'a> Run<'a> {
             self.initial_multipliers(&point, &gradient, &jacobian, &mut lambda, &mut nu);
         }
         let mut penalty = self.opt.initial_penalty;
+        // (objective, l1 violation) of the last iterates, for the non-monotone reference
+        let mut recent: std::collections::VecDeque<(f64, f64)> = std::collections::VecDeque::new();
         let mut elastic = false;
         let mut history: Vec<IterationRecord> = Vec::new();
         let mut acceptable_count = 0usize;
@@ -693,6 +696,10 @@ impl<'a> Run<'a> {
             self.timings.qp_setup += t.elapsed().as_secs_f64();
 
             let violation = violation_l1(self.st, &point.constraints);
+            recent.push_back((point.objective, violation));
+            if recent.len() > self.opt.nonmonotone_memory {
+                recent.pop_front();
+            }
             let mut qp_iterations = 0u32;
             // the step: solve (plain, then elastic if needed) and line search
             let base_hessian = self.qp.hessian_values.clone();
@@ -824,7 +831,13 @@ impl<'a> Run<'a> {
                             .line(2, &format!("       penalty lowered to {penalty:.3e}"));
                     }
                 }
-                let phi0 = merit(point.objective, penalty, violation);
+                // Non-monotone reference (Grippo, Lampariello & Lucidi 1986): the largest merit,
+                // at the current penalty, of the last iterates, so that a step may raise the
+                // merit for a few iterations (Maratos effect, curved constraints).
+                let phi0 = recent
+                    .iter()
+                    .map(|&(f, v)| merit(f, penalty, v))
+                    .fold(merit(point.objective, penalty, violation), f64::max);
                 let slope = (gd + penalty * (lin_violation - violation)).min(0.0);
                 let allow_shift = shift_retries < MAX_SHIFT_RETRIES;
                 match self.line_search(

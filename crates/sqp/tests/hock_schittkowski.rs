@@ -11,7 +11,7 @@ use common::DenseAdNlp;
 /// Relative tolerance on f* and x* (absolute below magnitude 1).
 const TOLERANCE: f64 = 1e-6;
 
-fn solve(p: &HsProblem, mode: HessianMode) -> SqpResult {
+fn solve(p: &HsProblem, options: &SqpOptions) -> SqpResult {
     let mut nlp = DenseAdNlp::new(p.n, p.c_lower.len(), p.functions);
     let structure = nlp.structure(
         p.x_lower.clone(),
@@ -19,15 +19,10 @@ fn solve(p: &HsProblem, mode: HessianMode) -> SqpResult {
         p.c_lower.clone(),
         p.c_upper.clone(),
     );
-    let options = SqpOptions {
-        hessian_mode: mode,
-        verbosity: 0,
-        ..SqpOptions::default()
-    };
     let log_this = std::env::var("HS_LOG").is_ok_and(|v| v == p.name);
     let options = SqpOptions {
         verbosity: if log_this { 2 } else { 0 },
-        ..options
+        ..options.clone()
     };
     let mut sqp = Sqp::new(structure, options).expect("valid problem");
     if log_this {
@@ -56,10 +51,18 @@ fn f_error(p: &HsProblem, f: f64) -> f64 {
 const DEGENERATE_X_TOLERANCE: f64 = 2e-2;
 
 fn run_set(mode: HessianMode) -> Vec<(String, SqpResult)> {
+    run_set_with(&SqpOptions {
+        hessian_mode: mode,
+        ..SqpOptions::default()
+    })
+}
+
+fn run_set_with(options: &SqpOptions) -> Vec<(String, SqpResult)> {
+    let mode = options.hessian_mode;
     let mut failures = Vec::new();
     let mut results = Vec::new();
     for p in hock_schittkowski_problems() {
-        let r = solve(&p, mode);
+        let r = solve(&p, options);
         let (ef, ex) = (f_error(&p, r.objective), x_error(&p, &r.x));
         println!(
             "{mode:?} {:5} {:?} {:4} {:.10e} {:.1e} {:.1e}",
@@ -98,6 +101,16 @@ fn run_set(mode: HessianMode) -> Vec<(String, SqpResult)> {
 #[test]
 fn hock_schittkowski_exact_hessian() {
     let results = run_set(HessianMode::Exact);
+    assert!(results.len() >= 15);
+}
+
+/// The non-monotone line search (memory 4) reaches the same published optima.
+#[test]
+fn hock_schittkowski_nonmonotone_line_search() {
+    let results = run_set_with(&SqpOptions {
+        nonmonotone_memory: 4,
+        ..SqpOptions::default()
+    });
     assert!(results.len() >= 15);
 }
 

@@ -38,10 +38,19 @@ pub fn write_outputs(
     let es_files = write_plots(es, figure_dir).map_err(|e| format!("energy-state plots: {e}"))?;
     out.files.extend(es_files.iter().cloned());
     let mut figures: Vec<(String, PathBuf)> = Vec::new();
+    let mut peaks: Vec<(ProblemKind, f64)> = Vec::new();
     for p in &comparison.problems {
         let Some(full) = p.reported_solve() else {
             continue;
         };
+        let panels = history_panels(full, vehicle);
+        let peak = panels[AXIAL_ACCELERATION_PANEL]
+            .values
+            .iter()
+            .copied()
+            .filter(|a| a.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        peaks.push((p.problem, peak));
         let (path, name, fig) = match p.problem {
             ProblemKind::MinFuel => (&es.min_fuel, "fig6-min-fuel-trajectories.svg", "Fig. 6"),
             ProblemKind::MinTime => (&es.min_time, "fig8-min-time-trajectories.svg", "Fig. 8"),
@@ -65,7 +74,6 @@ pub fn write_outputs(
         out.files.push(file);
         if p.problem == ProblemKind::MinFuel {
             let file = figure_dir.join("fig7-min-fuel-time-histories.svg");
-            let panels = history_panels(full, vehicle);
             time_history_figure(
                 &file,
                 "Fig. 7 analog: time histories along the full-dynamic minimum-fuel solution",
@@ -80,22 +88,6 @@ pub fn write_outputs(
             out.files.push(file);
         }
     }
-    let peaks: Vec<(ProblemKind, f64)> = comparison
-        .problems
-        .iter()
-        .filter_map(|p| {
-            let full = p.reported_solve()?;
-            let accel = &history_panels(full, vehicle)[6].values;
-            Some((
-                p.problem,
-                accel
-                    .iter()
-                    .copied()
-                    .filter(|a| a.is_finite())
-                    .fold(f64::NEG_INFINITY, f64::max),
-            ))
-        })
-        .collect();
     let report = report_markdown(
         comparison,
         es,
@@ -115,6 +107,9 @@ fn write_atomically(file: &Path, text: &str) -> Result<(), String> {
     std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
     std::fs::rename(&tmp, file).map_err(|e| format!("cannot rename to {}: {e}", file.display()))
 }
+
+/// Index of the axial-acceleration panel in [`history_panels`].
+const AXIAL_ACCELERATION_PANEL: usize = 6;
 
 /// h, V, gamma, alpha, phi, W, axial acceleration and fuel flow along a full solution.
 fn history_panels(

@@ -18,13 +18,24 @@
 //! change of the QP.
 //!
 //! The added terms telescope along the dynamics, so where every `R` is already positive
-//! definite the convex QP has exactly the solution of the exact-Hessian QP (full Newton steps
-//! survive). States fixed by equal bounds (terminal conditions) get extra curvature, which
+//! definite and the continuity rows are satisfied (as at a solution, and after full steps up
+//! to second-order terms) the convex QP has exactly the solution of the exact-Hessian QP (full
+//! Newton steps survive; a continuity residual b_k would need the linear term
+//! `-2 b_k' P_{k+1} (A_k x_k + B_k u_k)` in the gradient, which a Hessian-only change cannot
+//! give). States fixed by equal bounds (terminal conditions) get extra curvature, which
 //! leaves the QP solution unchanged but lets the recursion see that directions violating
 //! them are not free. Stage 0 keeps the PSD part of `P_0` (it only acts on the initial-state
-//! directions, fixed in most problems). The recursion needs a block-diagonal Hessian with one
-//! block per node and piecewise-constant controls; otherwise the solver falls back to
-//! per-block eigenvalue clipping.
+//! directions, fixed in most problems).
+//!
+//! Piecewise-linear controls: interval k depends on `q_k` and `q_{k+1}`, so the stage state is
+//! `x_k = (s_k, q_k, T_k)` and the stage control `u_k = q_{k+1}`, with the copy
+//! `q_{k+1} = u_k` as part of the dynamics; stage 0 has states `(s_0, T_0)` and controls
+//! `(q_0, q_1)`, so that the free `q_0` is not an initial-state direction. The control variable is shared by stage k (as
+//! control) and stage k + 1 (as state): every Hessian entry is assigned to the last stage that
+//! holds both of its variables, and the convexified stage matrices are added back, so the
+//! stage matrices still sum to the Hessian. The recursion needs a Hessian without entries
+//! across stages (no boundary constraint coupling the initial and the final state); otherwise
+//! the solver falls back to per-block eigenvalue clipping.
 
 use std::collections::HashMap;
 
@@ -34,8 +45,10 @@ use nalgebra::{DMatrix, SymmetricEigen};
 /// Variables of one stage, in stage order.
 #[derive(Clone, Debug)]
 struct Stage {
-    /// State variables: s_k then T_k (free final time).
+    /// State variables: s_k, then (piecewise-linear controls) q_k, then T_k (free final time).
     states: Vec<usize>,
+    /// Local index (into `states`) of the final-time copy T_k.
+    time: Option<usize>,
     /// Local indices (into `states`) of states fixed by equal bounds.
     fixed: Vec<usize>,
     /// Control variables q_k (empty at the last node).
@@ -67,26 +80,35 @@ pub struct StagewiseConvexification {
     jacobian_position: HashMap<(usize, usize), usize>,
     /// Position of each (row, col) upper-triangle Hessian entry in the QP pattern.
     hessian_position: HashMap<(usize, usize), usize>,
+    /// Per stage: the Hessian entries it owns, as (local row, local col, position).
+    owned: Vec<Vec<(usize, usize, usize)>>,
 }
 
 impl StagewiseConvexification {
-    /// Builds the strategy from the stage variables and the Jacobian pattern.
+    /// Builds the strategy from the stage variables and the Jacobian pattern. Stage k's
+    /// states start with the nx states continued by `continuity_rows[k - 1]`; `stage_times`
+    /// gives the final-time copy among them; any other state must be a control variable of
+    /// stage k - 1 (a piecewise-linear node control).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         floor: f64,
         fallback: StageFallback,
         fixed_variables: &[bool],
         stage_states: Vec<Vec<usize>>,
+        stage_times: Vec<Option<usize>>,
         stage_controls: Vec<Vec<usize>>,
         continuity_rows: Vec<Vec<usize>>,
         jacobian_pattern: &[(usize, usize)],
     ) -> Self {
         let stages = stage_states
             .into_iter()
+            .zip(stage_times)
             .zip(stage_controls)
-            .map(|(states, controls): (Vec<usize>, Vec<usize>)| Stage {
+            .map(|((states, time), controls)| Stage {
                 fixed: (0..states.len())
                     .filter(|&i| fixed_variables[states[i]])
                     .collect(),
+                time: time.and_then(|t| states.iter().position(|&v| v == t)),
                 states,
                 controls,
             })
@@ -102,7 +124,35 @@ impl StagewiseConvexification {
             continuity_rows,
             jacobian_position,
             hessian_position: HashMap::new(),
+            owned: Vec::new(),
         }
+    }
+
+    /// All variables of stage k: states then controls.
+    fn stage_variables(&self, k: usize) -> Vec<usize> {
+        let st = &self.stages[k];
+        st.states.iter().chain(&st.controls).copied().collect()
+    }
+
+    /// Assigns every Hessian entry to the last stage holding both its variables.
+    fn assign_entries(&mut self) {
+        let mut claimed = vec![false; self.hessian_position.len()];
+        let mut owned = vec![Vec::new(); self.stages.len()];
+        for k in (0..self.stages.len()).rev() {
+            let vars = self.stage_variables(k);
+            for a in 0..vars.len() {
+                for b in a..vars.len() {
+                    let key = (vars[a].min(vars[b]), vars[a].max(vars[b]));
+                    if let Some(&p) = self.hessian_position.get(&key) {
+                        if !claimed[p] {
+                            claimed[p] = true;
+                            owned[k].push((a, b, p));
+                        }
+                    }
+                }
+            }
+        }
+        self.owned = owned;
     }
 
     /// The stage-k Hessian block plus `FIXED_STATE_CURVATURE` (relative to the block's largest
@@ -117,42 +167,37 @@ impl StagewiseConvexification {
         m
     }
 
+    /// The Hessian entries stage k owns, as a symmetric matrix in stage order.
     fn raw_stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
-        let st = &self.stages[k];
-        let vars: Vec<usize> = st.states.iter().chain(&st.controls).copied().collect();
-        let n = vars.len();
+        let n = self.stage_variables(k).len();
         let mut m = DMatrix::zeros(n, n);
-        for a in 0..n {
-            for b in a..n {
-                let key = (vars[a].min(vars[b]), vars[a].max(vars[b]));
-                if let Some(&p) = self.hessian_position.get(&key) {
-                    m[(a, b)] = h[p];
-                    m[(b, a)] = h[p];
-                }
-            }
+        for &(a, b, p) in &self.owned[k] {
+            m[(a, b)] = h[p];
+            m[(b, a)] = h[p];
         }
         m
     }
 
-    fn write_stage(&self, k: usize, m: &DMatrix<f64>, h: &mut [f64]) {
-        let st = &self.stages[k];
-        let vars: Vec<usize> = st.states.iter().chain(&st.controls).copied().collect();
+    /// Adds the symmetric stage matrix `m` of stage k into `h` (upper-triangle positions).
+    fn add_stage(&self, k: usize, m: &DMatrix<f64>, h: &mut [f64]) {
+        let vars = self.stage_variables(k);
         for a in 0..vars.len() {
             for b in a..vars.len() {
                 let key = (vars[a].min(vars[b]), vars[a].max(vars[b]));
                 if let Some(&p) = self.hessian_position.get(&key) {
-                    h[p] = 0.5 * (m[(a, b)] + m[(b, a)]);
+                    h[p] += 0.5 * (m[(a, b)] + m[(b, a)]);
                 }
             }
         }
     }
 
-    /// `[A_k B_k]` of interval k in stage order (states, controls).
+    /// `[A_k B_k]` of interval k in stage order (states, controls): the continuity Jacobian
+    /// for s_{k+1}, identities for a control copied into the next state (piecewise-linear
+    /// controls) and for the final-time copy `T_{k+1} = T_k`.
     fn dynamics_matrix(&self, k: usize, input: &ConvexificationInput<'_>) -> DMatrix<f64> {
         let st = &self.stages[k];
         let next = &self.stages[k + 1];
-        let ns = st.states.len();
-        let cols: Vec<usize> = st.states.iter().chain(&st.controls).copied().collect();
+        let cols = self.stage_variables(k);
         let mut m = DMatrix::zeros(next.states.len(), cols.len());
         let nx = self.continuity_rows[k].len();
         for (i, &r) in self.continuity_rows[k].iter().enumerate() {
@@ -162,9 +207,14 @@ impl StagewiseConvexification {
                 }
             }
         }
-        if next.states.len() > nx {
-            // the final-time copy: T_{k+1} = T_k
-            m[(nx, ns - 1)] = 1.0;
+        for (i, &v) in next.states.iter().enumerate().skip(nx) {
+            if Some(i) == next.time {
+                if let Some(t) = st.time {
+                    m[(i, t)] = 1.0;
+                }
+            } else if let Some(j) = cols.iter().position(|&c| c == v) {
+                m[(i, j)] = 1.0;
+            }
         }
         m
     }
@@ -264,6 +314,24 @@ fn modify_eigenvalues(
 }
 
 impl Convexification for StagewiseConvexification {
+    fn required_pattern(
+        &self,
+        _variables: usize,
+        _blocks: &[std::ops::Range<usize>],
+        _hessian_pattern: &[(usize, usize)],
+    ) -> Vec<(usize, usize)> {
+        let mut entries = Vec::new();
+        for k in 0..self.stages.len() {
+            let vars = self.stage_variables(k);
+            for a in 0..vars.len() {
+                for b in a..vars.len() {
+                    entries.push((vars[a].min(vars[b]), vars[a].max(vars[b])));
+                }
+            }
+        }
+        entries
+    }
+
     fn convexify(
         &mut self,
         input: &ConvexificationInput<'_>,
@@ -283,22 +351,250 @@ impl Convexification for StagewiseConvexification {
                 .enumerate()
                 .map(|(p, (&r, &c))| ((r, c), p))
                 .collect();
+            self.assign_entries();
         }
         let n = self.stages.len() - 1;
         let mut report = ConvexificationReport::default();
+        let mut convexified = vec![DMatrix::zeros(0, 0); n + 1];
         // P_N = H_N; the terminal stage keeps H_N - P_N = 0.
         let mut p = self.stage_matrix(n, hessian_values);
-        self.write_stage(n, &DMatrix::zeros(p.nrows(), p.ncols()), hessian_values);
+        convexified[n] = DMatrix::zeros(p.nrows(), p.ncols());
         for k in (0..n).rev() {
             let ab = self.dynamics_matrix(k, input);
             let hbar = self.stage_matrix(k, hessian_values) + ab.transpose() * &p * &ab;
             let (stage, pk) = self.backward_step(k, hbar, &mut report);
-            self.write_stage(k, &stage, hessian_values);
+            convexified[k] = stage;
             p = pk;
+        }
+        for owned in &self.owned {
+            for &(_, _, p) in owned {
+                hessian_values[p] = 0.0;
+            }
+        }
+        for (k, stage) in convexified.iter().enumerate() {
+            self.add_stage(k, stage, hessian_values);
         }
         if hessian_values.iter().any(|v| !v.is_finite()) {
             return Err("stage-wise convexification produced a non-finite Hessian".into());
         }
         Ok(report)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random number in [-1, 1] (no dependency needed).
+    fn noise(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A shooting-structured equality QP: nx = 2 states and one control per node, N = 4
+    /// intervals, linearized continuity `A_k s_k + B_k q_k (+ C_k q_{k+1}) - s_{k+1} = 0`, the
+    /// initial state fixed, and per-interval Hessian pieces that are indefinite in the states
+    /// but have positive control curvature.
+    struct TestQp {
+        n: usize,
+        stage_states: Vec<Vec<usize>>,
+        stage_controls: Vec<Vec<usize>>,
+        continuity_rows: Vec<Vec<usize>>,
+        jacobian: Vec<(usize, usize, f64)>,
+        pieces: Vec<(Vec<usize>, DMatrix<f64>)>,
+    }
+
+    fn test_qp(linear: bool) -> TestQp {
+        let (nx, intervals) = (2, 4);
+        let per_node = nx + 1;
+        let s = |k: usize| (k * per_node..k * per_node + nx).collect::<Vec<_>>();
+        let q = |k: usize| vec![k * per_node + nx];
+        let n = (intervals + 1) * per_node;
+        let mut seed = 7;
+        let mut jacobian = Vec::new();
+        let mut pieces = Vec::new();
+        let mut continuity_rows = Vec::new();
+        for k in 0..intervals {
+            let mut inputs = s(k);
+            inputs.extend(q(k));
+            if linear {
+                inputs.extend(q(k + 1));
+            }
+            let rows: Vec<usize> = (k * nx..(k + 1) * nx).collect();
+            for (i, &r) in rows.iter().enumerate() {
+                for &v in &inputs {
+                    let diagonal = if v == s(k)[i] { 1.0 } else { 0.0 };
+                    jacobian.push((r, v, diagonal + 0.3 * noise(&mut seed)));
+                }
+                jacobian.push((r, s(k + 1)[i], -1.0));
+            }
+            continuity_rows.push(rows);
+            let m = inputs.len();
+            let mut h = DMatrix::from_fn(m, m, |_, _| noise(&mut seed));
+            h = 0.5 * (&h + h.transpose());
+            for j in nx..m {
+                h[(j, j)] += 3.0;
+            }
+            pieces.push((inputs, h));
+        }
+        // terminal state cost, indefinite
+        pieces.push((
+            s(intervals),
+            DMatrix::from_row_slice(2, 2, &[1.0, 0.5, 0.5, -0.8]),
+        ));
+        if !linear {
+            // the unused last-node control of the piecewise-constant layout
+            pieces.push((q(intervals), DMatrix::identity(1, 1)));
+        }
+        let (stage_states, stage_controls) = (0..=intervals)
+            .map(|k| {
+                if linear && k == 0 {
+                    (s(0), q(0).into_iter().chain(q(1)).collect())
+                } else if linear {
+                    let states = s(k).into_iter().chain(q(k)).collect();
+                    let controls = if k < intervals { q(k + 1) } else { vec![] };
+                    (states, controls)
+                } else {
+                    let controls = if k < intervals { q(k) } else { vec![] };
+                    (s(k), controls)
+                }
+            })
+            .unzip();
+        TestQp {
+            n,
+            stage_states,
+            stage_controls,
+            continuity_rows,
+            jacobian,
+            pieces,
+        }
+    }
+
+    /// Solves min 1/2 d'Hd + g'd s.t. J d = 0, d[s_0] = (0.3, -0.2) through the dense KKT
+    /// system.
+    fn solve_qp(qp: &TestQp, h: &DMatrix<f64>) -> nalgebra::DVector<f64> {
+        let rows = qp.continuity_rows.len() * 2 + 2;
+        let n = qp.n;
+        let mut kkt = DMatrix::zeros(n + rows, n + rows);
+        kkt.view_mut((0, 0), (n, n)).copy_from(h);
+        for &(r, v, a) in &qp.jacobian {
+            kkt[(n + r, v)] = a;
+            kkt[(v, n + r)] = a;
+        }
+        for i in 0..2 {
+            let r = n + rows - 2 + i;
+            kkt[(r, i)] = 1.0;
+            kkt[(i, r)] = 1.0;
+        }
+        let mut rhs = nalgebra::DVector::zeros(n + rows);
+        let mut seed = 99;
+        for j in 0..n {
+            rhs[j] = -noise(&mut seed);
+        }
+        // the initial-state rows carry a step; the continuity rows are consistent (b = 0)
+        rhs[n + rows - 2] = 0.3;
+        rhs[n + rows - 1] = -0.2;
+        kkt.lu()
+            .solve(&rhs)
+            .expect("KKT matrix is regular")
+            .rows(0, n)
+            .into()
+    }
+
+    /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
+    fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
+        let mut dense = DMatrix::zeros(qp.n, qp.n);
+        for (inputs, h) in &qp.pieces {
+            for (a, &va) in inputs.iter().enumerate() {
+                for (b, &vb) in inputs.iter().enumerate() {
+                    dense[(va, vb)] += h[(a, b)];
+                }
+            }
+        }
+        let jacobian_pattern: Vec<(usize, usize)> =
+            qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
+        let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
+        let mut fixed = vec![false; qp.n];
+        fixed[0] = true;
+        fixed[1] = true;
+        let times = vec![None; qp.stage_states.len()];
+        let mut strategy = StagewiseConvexification::new(
+            1e-8,
+            StageFallback::RegularizeStage,
+            &fixed,
+            qp.stage_states.clone(),
+            times,
+            qp.stage_controls.clone(),
+            qp.continuity_rows.clone(),
+            &jacobian_pattern,
+        );
+        let mut pattern: Vec<(usize, usize)> = strategy.required_pattern(qp.n, &[], &[]);
+        for (inputs, _) in &qp.pieces {
+            for &a in inputs {
+                for &b in inputs {
+                    pattern.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        pattern.extend((0..qp.n).map(|j| (j, j)));
+        pattern.sort_by_key(|&(r, c)| (c, r));
+        pattern.dedup();
+        let rows: Vec<usize> = pattern.iter().map(|e| e.0).collect();
+        let cols: Vec<usize> = pattern.iter().map(|e| e.1).collect();
+        let mut values: Vec<f64> = pattern.iter().map(|&(r, c)| dense[(r, c)]).collect();
+        let zeros = vec![0.0; qp.jacobian.len()];
+        let input = ConvexificationInput {
+            variables: qp.n,
+            iteration: 0,
+            hessian_rows: &rows,
+            hessian_cols: &cols,
+            jacobian_rows: &[],
+            jacobian_cols: &[],
+            jacobian_values: &jacobian_values,
+            constraint_lower: &zeros,
+            constraint_upper: &zeros,
+            constraint_values: &zeros,
+            multipliers: &zeros,
+            blocks: &[],
+        };
+        let report = strategy.convexify(&input, &mut values).unwrap();
+        let mut convex = DMatrix::zeros(qp.n, qp.n);
+        for (&(r, c), v) in pattern.iter().zip(&values) {
+            convex[(r, c)] = *v;
+            convex[(c, r)] = *v;
+        }
+        (dense, convex, report)
+    }
+
+    fn check_same_solution(linear: bool) {
+        let qp = test_qp(linear);
+        let (exact, convex, report) = convexify(&qp);
+        let exact_min = SymmetricEigen::new(exact.clone()).eigenvalues.min();
+        let convex_min = SymmetricEigen::new(convex.clone()).eigenvalues.min();
+        assert!(
+            exact_min < -0.1,
+            "test Hessian must be indefinite: {exact_min}"
+        );
+        assert!(
+            convex_min > -1e-9,
+            "convexified Hessian not PSD: {convex_min}"
+        );
+        assert_eq!(report.modified_blocks, 0, "no stage needed regularization");
+        let d_exact = solve_qp(&qp, &exact);
+        let d_convex = solve_qp(&qp, &convex);
+        let err = (&d_exact - &d_convex).amax() / d_exact.amax();
+        assert!(err < 1e-10, "QP solutions differ by {err:e}");
+    }
+
+    #[test]
+    fn piecewise_constant_qp_solution_is_unchanged() {
+        check_same_solution(false);
+    }
+
+    #[test]
+    fn piecewise_linear_qp_solution_is_unchanged() {
+        check_same_solution(true);
     }
 }

@@ -181,22 +181,47 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         false
     }
 
-    /// True when every Hessian pattern entry lies inside one node block and controls are
-    /// piecewise constant: the stage-wise convexification applies.
+    /// Variables of stage k of the stage-wise convexification: states `(s_k, T_k)` and
+    /// controls `q_k` (piecewise constant), or states `(s_k, q_k, T_k)` and controls `q_{k+1}`
+    /// (piecewise linear; none at the last node; stage 0: states `(s_0, T_0)`, controls
+    /// `(q_0, q_1)`).
+    fn stage_variables(&self, k: usize) -> (Vec<usize>, Vec<usize>) {
+        let l = &self.layout;
+        match l.controls {
+            ControlParameterization::PiecewiseConstant => (
+                l.state(k).chain(l.time(k)).collect(),
+                l.control(k).collect(),
+            ),
+            ControlParameterization::PiecewiseLinear if k == 0 => (
+                l.state(0).chain(l.time(0)).collect(),
+                l.control(0).chain(l.control(1)).collect(),
+            ),
+            ControlParameterization::PiecewiseLinear => (
+                l.state(k).chain(l.control(k)).chain(l.time(k)).collect(),
+                if k < l.intervals {
+                    l.control(k + 1).collect()
+                } else {
+                    Vec::new()
+                },
+            ),
+        }
+    }
+
+    /// True when every Hessian pattern entry lies inside one stage of the stage-wise
+    /// convexification (no entry couples nodes other than through an interval): it applies.
     pub fn stagewise_applicable(&self) -> bool {
         let l = &self.layout;
-        if l.controls != ControlParameterization::PiecewiseConstant {
-            return false;
-        }
-        let mut block_of = vec![0; l.variables()];
+        // the stages a variable belongs to: one, or two for a piecewise-linear node control
+        let mut stages_of = vec![Vec::new(); l.variables()];
         for k in 0..=l.intervals {
-            for v in l.block(k) {
-                block_of[v] = k;
+            let (states, controls) = self.stage_variables(k);
+            for v in states.into_iter().chain(controls) {
+                stages_of[v].push(k);
             }
         }
         self.hessian_pattern
             .iter()
-            .all(|&(r, c)| block_of[r] == block_of[c])
+            .all(|&(r, c)| stages_of[r].iter().any(|k| stages_of[c].contains(k)))
     }
 
     /// The stage-wise convexification for this transcription (see
@@ -207,10 +232,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         fallback: crate::StageFallback,
     ) -> crate::StagewiseConvexification {
         let l = &self.layout;
-        let states = (0..=l.intervals)
-            .map(|k| l.state(k).chain(l.time(k)).collect())
-            .collect();
-        let controls = (0..=l.intervals).map(|k| l.control(k).collect()).collect();
+        let (states, controls): (Vec<_>, Vec<_>) =
+            (0..=l.intervals).map(|k| self.stage_variables(k)).unzip();
+        let times = (0..=l.intervals).map(|k| l.time(k)).collect();
         let rows = (0..l.intervals)
             .map(|k| l.continuity_rows(k).collect())
             .collect();
@@ -226,6 +250,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             fallback,
             &fixed,
             states,
+            times,
             controls,
             rows,
             &self.jacobian_pattern,

@@ -36,7 +36,7 @@ pub use integrate::{integrate, Integration};
 pub use method::{AdaptiveOptions, Method};
 pub use sensitivity::{
     first_order_sensitivity, second_order_sensitivity, DirectionalSensitivity,
-    FirstOrderSensitivity, SecondOrderSensitivity,
+    FirstOrderSensitivity, SecondOrderSensitivity, SecondOrderTensor, MAX_VECTOR_INPUTS,
 };
 pub use step_sequence::StepSequence;
 pub use system::{OdeSystem, RhsError, Scalar};

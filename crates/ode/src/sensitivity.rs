@@ -6,7 +6,7 @@
 //! For a free final time with a time-dependent right-hand side, scale time into the dynamics
 //! (`dx/dtau = T f(tau T, x, p)`, T a parameter) so that T enters as a parameter.
 
-use num_dual::{Dual2_64, Dual64, HyperDual64};
+use num_dual::{Derivative, Dual2SVec64, Dual2_64, Dual64, HyperDual64};
 
 use crate::dense_matrix::DenseMatrix;
 use crate::error::{IntegrationError, IntegrationErrorKind};
@@ -35,6 +35,34 @@ pub struct SecondOrderSensitivity {
     pub weighted_hessian: DenseMatrix,
 }
 
+/// End state, first derivatives and the Hessian of every end-state component: the
+/// second-order sensitivity before it is weighted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SecondOrderTensor {
+    /// State at the end of the interval.
+    pub x_end: Vec<f64>,
+    /// `nx x nz` Jacobian of `x_end` with respect to `(x0, p, length)`.
+    pub jacobian: DenseMatrix,
+    /// `nx` symmetric `nz x nz` Hessians, `d^2 x_end_k / dz^2`.
+    pub hessians: Vec<DenseMatrix>,
+}
+
+impl SecondOrderTensor {
+    /// The Hessian of `sum_k weights_k x_end_k` (`weights` of length nx).
+    pub fn weighted_hessian(&self, weights: &[f64]) -> DenseMatrix {
+        let nz = self.jacobian.cols;
+        let mut h = DenseMatrix::zeros(nz, nz);
+        for (w, hk) in weights.iter().zip(&self.hessians) {
+            if *w != 0.0 {
+                for (v, e) in h.data.iter_mut().zip(&hk.data) {
+                    *v += w * e;
+                }
+            }
+        }
+        h
+    }
+}
+
 /// End state with first and second derivatives along one direction of `(x0, p, length)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DirectionalSensitivity {
@@ -44,6 +72,19 @@ pub struct DirectionalSensitivity {
     pub first: Vec<f64>,
     /// `v' (d^2 x_end_k / dz^2) v` for each component k.
     pub second: Vec<f64>,
+}
+
+/// Largest number of selected inputs differentiated by one vector second-order pass.
+pub const MAX_VECTOR_INPUTS: usize = 12;
+
+/// The inputs of a second-order pass.
+#[derive(Clone, Copy)]
+struct SecondOrderArgs<'a> {
+    t0: f64,
+    length: f64,
+    x0: &'a [f64],
+    p: &'a [f64],
+    inputs: &'a [usize],
 }
 
 /// Seeds `(x0, p, length)` as dual numbers built by `seed(index, value)`.
@@ -152,7 +193,10 @@ impl StepSequence {
     }
 
     /// Like [`second_order`](Self::second_order), differentiating only the selected inputs
-    /// (rows and columns of the others are zero): `m (m + 1)/2` passes for `m` selected.
+    /// (rows and columns of the others are zero). For up to [`MAX_VECTOR_INPUTS`] selected
+    /// inputs, one pass of a vector second-order dual number (`Dual2SVec64<M>`: value,
+    /// gradient and Hessian of every operation at once); beyond that `m (m + 1)/2`
+    /// `HyperDual64` passes. Both give the same derivatives to rounding.
     #[allow(clippy::too_many_arguments)]
     pub fn second_order_selected<S: OdeSystem>(
         &self,
@@ -164,7 +208,6 @@ impl StepSequence {
         weights: &[f64],
         selected: &[bool],
     ) -> Result<SecondOrderSensitivity, IntegrationError> {
-        check_inputs(system, t0, length, x0, p)?;
         let nx = x0.len();
         if weights.len() != nx {
             return Err(IntegrationError::invalid(format!(
@@ -172,11 +215,114 @@ impl StepSequence {
                 weights.len()
             )));
         }
-        let nz = nx + p.len() + 1;
+        let tensor = self.second_order_tensor_selected(system, t0, length, x0, p, selected)?;
+        let weighted_hessian = tensor.weighted_hessian(weights);
+        Ok(SecondOrderSensitivity {
+            x_end: tensor.x_end,
+            jacobian: tensor.jacobian,
+            weighted_hessian,
+        })
+    }
+
+    /// End state, Jacobian and the Hessian of every end-state component with respect to the
+    /// selected inputs of `(x0, p, length)` (rows and columns of the others are zero). For up
+    /// to [`MAX_VECTOR_INPUTS`] selected inputs, one pass of a vector second-order dual number
+    /// (`Dual2SVec64<M>`: value, gradient and Hessian of every operation at once); beyond that
+    /// `m (m + 1)/2` `HyperDual64` passes. Both give the same derivatives to rounding.
+    pub fn second_order_tensor_selected<S: OdeSystem>(
+        &self,
+        system: &S,
+        t0: f64,
+        length: f64,
+        x0: &[f64],
+        p: &[f64],
+        selected: &[bool],
+    ) -> Result<SecondOrderTensor, IntegrationError> {
+        check_inputs(system, t0, length, x0, p)?;
+        let nz = x0.len() + p.len() + 1;
         check_selection(selected, nz)?;
         let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
+        let args = SecondOrderArgs {
+            t0,
+            length,
+            x0,
+            p,
+            inputs: &inputs,
+        };
+        macro_rules! vector_pass {
+            ($($m:literal)*) => {
+                match inputs.len() {
+                    $($m => self.second_order_vector::<S, $m>(system, &args),)*
+                    _ => self.second_order_hyperdual(system, &args),
+                }
+            };
+        }
+        let tensor = vector_pass!(1 2 3 4 5 6 7 8 9 10 11 12)?;
+        check_finite(&tensor.jacobian.data, t0 + length, &tensor.x_end)?;
+        for h in &tensor.hessians {
+            check_finite(&h.data, t0 + length, &tensor.x_end)?;
+        }
+        Ok(tensor)
+    }
+
+    /// The second-order pass on `Dual2SVec64<M>`, `M` = number of selected inputs.
+    fn second_order_vector<S: OdeSystem, const M: usize>(
+        &self,
+        system: &S,
+        a: &SecondOrderArgs<'_>,
+    ) -> Result<SecondOrderTensor, IntegrationError> {
+        let nx = a.x0.len();
+        let nz = nx + a.p.len() + 1;
+        let (xs, ps, len) = seeded(a.x0, a.p, a.length, |i, v| {
+            match a.inputs.iter().position(|&j| j == i) {
+                Some(d) => Dual2SVec64::<M>::from_re(v).derivative(d),
+                None => Dual2SVec64::<M>::from_re(v),
+            }
+        });
+        let end = self.propagate(system, a.t0, len, &xs, &ps)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
-        let mut hessian = DenseMatrix::zeros(nz, nz);
+        let mut hessians = vec![DenseMatrix::zeros(nz, nz); nx];
+        for (k, e) in end.iter().enumerate() {
+            if let Derivative(Some(g)) = &e.v1 {
+                for (d, &j) in a.inputs.iter().enumerate() {
+                    jacobian.set(k, j, g[d]);
+                }
+            }
+            if let Derivative(Some(h)) = &e.v2 {
+                // v2 is symmetric up to rounding; store it exactly symmetric
+                for (da, &ja) in a.inputs.iter().enumerate() {
+                    for (db, &jb) in a.inputs.iter().enumerate().skip(da) {
+                        let v = 0.5 * (h[(da, db)] + h[(db, da)]);
+                        hessians[k].set(ja, jb, v);
+                        hessians[k].set(jb, ja, v);
+                    }
+                }
+            }
+        }
+        Ok(SecondOrderTensor {
+            x_end: end.iter().map(|e| e.re).collect(),
+            jacobian,
+            hessians,
+        })
+    }
+
+    /// The second-order pass as one `HyperDual64` replay per pair (a <= b) of inputs.
+    fn second_order_hyperdual<S: OdeSystem>(
+        &self,
+        system: &S,
+        args: &SecondOrderArgs<'_>,
+    ) -> Result<SecondOrderTensor, IntegrationError> {
+        let SecondOrderArgs {
+            t0,
+            length,
+            x0,
+            p,
+            inputs,
+        } = *args;
+        let nx = x0.len();
+        let nz = nx + p.len() + 1;
+        let mut jacobian = DenseMatrix::zeros(nx, nz);
+        let mut hessians = vec![DenseMatrix::zeros(nz, nz); nx];
         let mut x_end = Vec::new();
         for (ia, &a) in inputs.iter().enumerate() {
             for &b in &inputs[ia..] {
@@ -186,27 +332,23 @@ impl StepSequence {
                     HyperDual64::new(v, e1, e2, 0.0)
                 });
                 let end = self.propagate(system, t0, len, &xs, &ps)?;
-                let mut h = 0.0;
                 for (k, e) in end.iter().enumerate() {
-                    h += weights[k] * e.eps1eps2;
+                    hessians[k].set(a, b, e.eps1eps2);
+                    hessians[k].set(b, a, e.eps1eps2);
                     if a == b {
                         jacobian.set(k, a, e.eps1);
                     }
                 }
                 x_end = end.iter().map(|e| e.re).collect();
-                hessian.set(a, b, h);
-                hessian.set(b, a, h);
             }
         }
         if x_end.is_empty() {
             x_end = self.propagate(system, t0, length, x0, p)?;
         }
-        check_finite(&jacobian.data, t0 + length, &x_end)?;
-        check_finite(&hessian.data, t0 + length, &x_end)?;
-        Ok(SecondOrderSensitivity {
+        Ok(SecondOrderTensor {
             x_end,
             jacobian,
-            weighted_hessian: hessian,
+            hessians,
         })
     }
 
@@ -270,4 +412,82 @@ pub fn second_order_sensitivity<S: OdeSystem>(
         .steps
         .second_order(system, t0, length, x0, p, weights)?;
     Ok((integration, sensitivity))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::system::RhsError;
+
+    /// A nonlinear system with 3 states and 2 parameters (every input enters the Hessian).
+    struct Nonlinear;
+
+    impl OdeSystem for Nonlinear {
+        fn state_dim(&self) -> usize {
+            3
+        }
+        fn parameter_dim(&self) -> usize {
+            2
+        }
+        fn rhs<D: Scalar>(&self, t: D, x: &[D], p: &[D], dxdt: &mut [D]) -> Result<(), RhsError> {
+            dxdt[0] = x[1] * p[0].cos() + t * x[2];
+            dxdt[1] = -(x[0] * x[0]).sin() * p[1] + x[2].exp() * 0.1;
+            dxdt[2] = (x[0] * x[1] + p[0] * p[1]).tanh() - x[2].sqrt();
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn vector_pass_equals_hyperdual_passes() {
+        let steps = StepSequence::uniform(Method::Rk4 { steps: 3 }.tableau(), 3);
+        let (x0, p) = ([0.3, -0.7, 1.2], [0.4, 1.1]);
+        let weights = [0.7, -1.3, 2.1];
+        // all 6 inputs, and a selection without the second state and the length
+        for inputs in [vec![0, 1, 2, 3, 4, 5], vec![0, 2, 3, 4]] {
+            let args = SecondOrderArgs {
+                t0: 0.2,
+                length: 0.8,
+                x0: &x0,
+                p: &p,
+                inputs: &inputs,
+            };
+            let reference = steps.second_order_hyperdual(&Nonlinear, &args).unwrap();
+            let reference = SecondOrderSensitivity {
+                weighted_hessian: reference.weighted_hessian(&weights),
+                x_end: reference.x_end,
+                jacobian: reference.jacobian,
+            };
+            let vector = match inputs.len() {
+                6 => steps.second_order_vector::<_, 6>(&Nonlinear, &args),
+                _ => steps.second_order_vector::<_, 4>(&Nonlinear, &args),
+            }
+            .unwrap();
+            let vector = SecondOrderSensitivity {
+                weighted_hessian: vector.weighted_hessian(&weights),
+                x_end: vector.x_end,
+                jacobian: vector.jacobian,
+            };
+            assert_eq!(vector.x_end, reference.x_end);
+            let scale = reference
+                .weighted_hessian
+                .data
+                .iter()
+                .fold(0.0, |m: f64, v| m.max(v.abs()));
+            assert!(scale > 0.1, "the test Hessian is not trivial: {scale}");
+            for (a, b) in vector.jacobian.data.iter().zip(&reference.jacobian.data) {
+                assert!(
+                    (a - b).abs() <= 1e-13 * (1.0 + b.abs()),
+                    "Jacobian {a} vs {b}"
+                );
+            }
+            for (a, b) in vector
+                .weighted_hessian
+                .data
+                .iter()
+                .zip(&reference.weighted_hessian.data)
+            {
+                assert!((a - b).abs() <= 1e-12 * scale, "Hessian {a} vs {b}");
+            }
+        }
+    }
 }

@@ -6,6 +6,7 @@
 //! weights of the interval maps are `lambda~_i / s_i`, and every Hessian entry is multiplied
 //! by the scales of its two variables.
 
+use ascent_ode::DenseMatrix;
 use ascent_sqp::{EvalError, Nlp};
 
 use crate::model::OcpModel;
@@ -32,6 +33,23 @@ impl<M: OcpModel> Transcription<'_, M> {
                 values[idx] += h * self.variable_scale[va] * self.variable_scale[vb];
             }
         }
+    }
+}
+
+impl<M: OcpModel> Transcription<'_, M> {
+    /// Physical weights of interval k's augmented end state in the Lagrangian: the scaled
+    /// continuity multipliers over the state scales, then the objective factor `sigma` for
+    /// the running-cost quadrature.
+    fn interval_weights(&self, k: usize, multipliers: &[f64], sigma: f64) -> Vec<f64> {
+        let mut w: Vec<f64> = self
+            .layout
+            .continuity_rows(k)
+            .map(|r| multipliers[r] / self.constraint_scale[r])
+            .collect();
+        if self.model.has_running_cost() {
+            w.push(sigma);
+        }
+        w
     }
 }
 
@@ -179,24 +197,35 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         let l = &self.layout;
         let nodes = self.cache.nodes.as_ref().unwrap();
         let ends = self.cache.ends.as_ref().unwrap();
-        let running = self.model.has_running_cost();
         let sigma = objective_factor / self.scaling.objective;
-        let hessians = self.map_intervals(|k| {
-            let system = self.interval_system(k);
-            let (x0, p) = self.interval_point(nodes, k);
-            let mut w: Vec<f64> = l
-                .continuity_rows(k)
-                .map(|r| multipliers[r] / self.constraint_scale[r])
-                .collect();
-            if running {
-                w.push(sigma);
-            }
-            let s = ends[k]
-                .0
-                .second_order_selected(&system, 0.0, 1.0, &x0, &p, &w, &self.interval_selection(k))
-                .map_err(|e| eval_error(k, e))?;
-            Ok(s.weighted_hessian)
-        })?;
+        let cached: Option<Vec<DenseMatrix>> = self.cache.tensors.as_ref().map(|tensors| {
+            tensors
+                .iter()
+                .enumerate()
+                .map(|(k, t)| t.weighted_hessian(&self.interval_weights(k, multipliers, sigma)))
+                .collect()
+        });
+        let hessians = match cached {
+            Some(h) => h,
+            None => self.map_intervals(|k| {
+                let system = self.interval_system(k);
+                let (x0, p) = self.interval_point(nodes, k);
+                let w = self.interval_weights(k, multipliers, sigma);
+                let s = ends[k]
+                    .0
+                    .second_order_selected(
+                        &system,
+                        0.0,
+                        1.0,
+                        &x0,
+                        &p,
+                        &w,
+                        &self.interval_selection(k),
+                    )
+                    .map_err(|e| eval_error(k, e))?;
+                Ok(s.weighted_hessian)
+            })?,
+        };
         for (k, h) in hessians.iter().enumerate() {
             let inputs = l.interval_inputs(k);
             self.scatter_hessian(

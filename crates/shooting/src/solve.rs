@@ -80,6 +80,9 @@ pub fn solve<M: OcpModel>(
         problem.scaling.clone(),
         options.transcription.clone(),
     )?;
+    transcription.set_second_order_with_jacobians(
+        options.sqp.hessian_mode == ascent_sqp::HessianMode::Exact,
+    );
     let nodes = transcription
         .guess_nodes(guess)
         .map_err(|m| ProblemError::new("guess", m))?;

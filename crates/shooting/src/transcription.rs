@@ -3,7 +3,9 @@
 
 use std::collections::HashMap;
 
-use ascent_ode::{integrate, DenseMatrix, IntegrationError, Method, StepSequence};
+use ascent_ode::{
+    integrate, DenseMatrix, IntegrationError, Method, SecondOrderTensor, StepSequence,
+};
 use ascent_sqp::{EvalError, NlpStructure};
 use rayon::prelude::*;
 
@@ -47,6 +49,9 @@ pub struct Transcription<'a, M: OcpModel> {
     pub(crate) cache: Cache,
     /// Whether the Mayer term or a boundary constraint depends on x(0).
     endpoint_uses_initial_state: bool,
+    /// Compute the interval second derivatives together with the Jacobians (one pass), for
+    /// an exact-Hessian solve that asks for both at every accepted iterate.
+    second_order_with_jacobians: bool,
 }
 
 #[derive(Default)]
@@ -57,6 +62,9 @@ pub(crate) struct Cache {
     pub ends: Option<Vec<(StepSequence, Vec<f64>)>>,
     /// Per interval: the Jacobian of the augmented end state (nx_aug x nz).
     pub jacobians: Option<Vec<DenseMatrix>>,
+    /// Per interval: the Hessians of every end-state component, when computed with the
+    /// Jacobians.
+    pub tensors: Option<Vec<SecondOrderTensor>>,
 }
 
 /// Mayer term and boundary constraints of `z = (x(0), x(tf), tf)`: output 0 is the Mayer
@@ -148,6 +156,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             hessian_pattern: Vec::new(),
             hessian_index: HashMap::new(),
             cache: Cache::default(),
+            second_order_with_jacobians: false,
             endpoint_uses_initial_state: true,
         };
         t.endpoint_uses_initial_state = t.detect_initial_state_dependence();
@@ -564,6 +573,12 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         if self.cache.jacobians.is_some() {
             return Ok(());
         }
+        if self.second_order_with_jacobians {
+            let tensors = self.interval_tensors()?;
+            self.cache.jacobians = Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
+            self.cache.tensors = Some(tensors);
+            return Ok(());
+        }
         let nodes = self.cache.nodes.as_ref().unwrap();
         let ends = self.cache.ends.as_ref().unwrap();
         let jacobians = self.map_intervals(|k| {
@@ -577,6 +592,36 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         })?;
         self.cache.jacobians = Some(jacobians);
         Ok(())
+    }
+
+    /// Per interval: end state, Jacobian and every end-state Hessian at the cached point
+    /// (one vector second-order pass per interval; values must be cached).
+    pub(crate) fn interval_tensors(&self) -> Result<Vec<SecondOrderTensor>, EvalError> {
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let ends = self.cache.ends.as_ref().unwrap();
+        self.map_intervals(|k| {
+            let system = self.interval_system(k);
+            let (x0, p) = self.interval_point(nodes, k);
+            ends[k]
+                .0
+                .second_order_tensor_selected(
+                    &system,
+                    0.0,
+                    1.0,
+                    &x0,
+                    &p,
+                    &self.interval_selection(k),
+                )
+                .map_err(|e| eval_error(k, e))
+        })
+    }
+
+    /// Computes the interval second derivatives together with the Jacobians (one pass per
+    /// interval instead of two), for solvers that ask for the exact Hessian at every point
+    /// where they ask for the Jacobian. Off by default; `solve` turns it on for
+    /// `HessianMode::Exact`.
+    pub fn set_second_order_with_jacobians(&mut self, on: bool) {
+        self.second_order_with_jacobians = on;
     }
 
     /// Which sensitivity columns of interval k are needed: the node state, the controls and a

@@ -45,10 +45,12 @@ use nalgebra::{DMatrix, SymmetricEigen};
 /// Variables of one stage, in stage order.
 #[derive(Clone, Debug)]
 struct Stage {
-    /// State variables: s_k, then (piecewise-linear controls) q_k, then T_k (free final time).
+    /// State variables: s_k, then (piecewise-linear controls) q_k, then the chained copies
+    /// (parameters, T_k for a free final time).
     states: Vec<usize>,
-    /// Local index (into `states`) of the final-time copy T_k.
-    time: Option<usize>,
+    /// Local indices (into `states`) of the copies chained by equalities to the next stage's
+    /// copies in the same order (`T_{k+1} = T_k`, `p_{k+1} = p_k`).
+    chained: Vec<usize>,
     /// Local indices (into `states`) of states fixed by equal bounds.
     fixed: Vec<usize>,
     /// Control variables q_k (empty at the last node).
@@ -86,29 +88,33 @@ pub struct StagewiseConvexification {
 
 impl StagewiseConvexification {
     /// Builds the strategy from the stage variables and the Jacobian pattern. Stage k's
-    /// states start with the nx states continued by `continuity_rows[k - 1]`; `stage_times`
-    /// gives the final-time copy among them; any other state must be a control variable of
-    /// stage k - 1 (a piecewise-linear node control).
+    /// states start with the nx states continued by `continuity_rows[k - 1]`; `stage_chained`
+    /// gives the variables among them chained by equalities to the same position of the
+    /// next stage (final-time and parameter copies); any other state must be a control
+    /// variable of stage k - 1 (a piecewise-linear node control).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         floor: f64,
         fallback: StageFallback,
         fixed_variables: &[bool],
         stage_states: Vec<Vec<usize>>,
-        stage_times: Vec<Option<usize>>,
+        stage_chained: Vec<Vec<usize>>,
         stage_controls: Vec<Vec<usize>>,
         continuity_rows: Vec<Vec<usize>>,
         jacobian_pattern: &[(usize, usize)],
     ) -> Self {
         let stages = stage_states
             .into_iter()
-            .zip(stage_times)
+            .zip(stage_chained)
             .zip(stage_controls)
-            .map(|((states, time), controls)| Stage {
+            .map(|((states, chained), controls)| Stage {
                 fixed: (0..states.len())
                     .filter(|&i| fixed_variables[states[i]])
                     .collect(),
-                time: time.and_then(|t| states.iter().position(|&v| v == t)),
+                chained: chained
+                    .iter()
+                    .filter_map(|c| states.iter().position(|v| v == c))
+                    .collect(),
                 states,
                 controls,
             })
@@ -193,7 +199,7 @@ impl StagewiseConvexification {
 
     /// `[A_k B_k]` of interval k in stage order (states, controls): the continuity Jacobian
     /// for s_{k+1}, identities for a control copied into the next state (piecewise-linear
-    /// controls) and for the final-time copy `T_{k+1} = T_k`.
+    /// controls) and for the chained copies (`T_{k+1} = T_k`, `p_{k+1} = p_k`).
     fn dynamics_matrix(&self, k: usize, input: &ConvexificationInput<'_>) -> DMatrix<f64> {
         let st = &self.stages[k];
         let next = &self.stages[k + 1];
@@ -208,8 +214,8 @@ impl StagewiseConvexification {
             }
         }
         for (i, &v) in next.states.iter().enumerate().skip(nx) {
-            if Some(i) == next.time {
-                if let Some(t) = st.time {
+            if let Some(c) = next.chained.iter().position(|&j| j == i) {
+                if let Some(&t) = st.chained.get(c) {
                     m[(i, t)] = 1.0;
                 }
             } else if let Some(j) = cols.iter().position(|&c| c == v) {
@@ -519,13 +525,13 @@ mod tests {
         let mut fixed = vec![false; qp.n];
         fixed[0] = true;
         fixed[1] = true;
-        let times = vec![None; qp.stage_states.len()];
+        let chained = vec![Vec::new(); qp.stage_states.len()];
         let mut strategy = StagewiseConvexification::new(
             1e-8,
             StageFallback::RegularizeStage,
             &fixed,
             qp.stage_states.clone(),
-            times,
+            chained,
             qp.stage_controls.clone(),
             qp.continuity_rows.clone(),
             &jacobian_pattern,

@@ -243,7 +243,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let l = &self.layout;
         let (states, controls): (Vec<_>, Vec<_>) =
             (0..=l.intervals).map(|k| self.stage_variables(k)).unzip();
-        let times = (0..=l.intervals).map(|k| l.time(k)).collect();
+        let chained = (0..=l.intervals)
+            .map(|k| l.time(k).into_iter().collect())
+            .collect();
         let rows = (0..l.intervals)
             .map(|k| l.continuity_rows(k).collect())
             .collect();
@@ -259,7 +261,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             fallback,
             &fixed,
             states,
-            times,
+            chained,
             controls,
             rows,
             &self.jacobian_pattern,

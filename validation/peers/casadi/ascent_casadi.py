@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The peer of `ascent` on exactly the same transcription: CasADi + IPOPT.
 
-Reads an ascent problem file with a user (expression) model (docs/problem-format.md) and
+Reads an ascent problem file with a user (expression) model (docs/problem-format.md) or the
+built-in generic hypersonic vehicle (`"builtin": "generic-hypersonic-vehicle"`, written in
+CasADi in hypersonic_vehicle.py, checked against `ascent vehicle` by check_vehicle.py) and
 builds the same direct multiple-shooting NLP that ascent builds (crates/problem/src/convert.rs,
 crates/shooting/src/*.rs): N intervals on the uniform normalized grid tau_k = k / N, RK4 with
 the file's number of steps on each interval in sigma in [0, 1] with
@@ -16,6 +18,7 @@ One difference in form, not in the optimum: a free final time is one NLP variabl
 ascent keeps one copy per node chained by T_k - T_{k+1} = 0 (same optimum, same KKT point).
 
 Usage: ascent_casadi.py PROBLEM.json [--intervals N] [--repeat K] [--json] [--expand auto|yes|no]
+                        [--max-iter N] [--no-validity]
 """
 
 import argparse
@@ -23,9 +26,21 @@ import json
 import math
 import statistics
 import sys
+import os
 import time
 
 import casadi as ca
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hypersonic_vehicle  # noqa: E402
+
+# The built-in model of crates/problem/src/user_model.rs.
+VEHICLE_MODEL = "generic-hypersonic-vehicle"
+VEHICLE_STATES = ["h", "V", "gamma", "W"]
+VEHICLE_CONTROLS = ["alpha", "phi"]
+# IPOPT iteration limit for the built-in vehicle problems: their solver block
+# (max_iterations 500, nonmonotone_memory 4) is tuned for ascent's SQP.
+VEHICLE_MAX_ITER = 3000
 
 FUNCTIONS1 = {
     "sin": ca.sin, "cos": ca.cos, "tan": ca.tan, "asin": ca.asin, "acos": ca.acos,
@@ -470,15 +485,37 @@ def sum_trees(trees):
     return acc
 
 
+def builtin_vehicle(m, path):
+    """The vehicle parameters of a built-in model (convert.rs builtin_vehicle), or None."""
+    if "builtin" not in m:
+        return None
+    if m["builtin"] != VEHICLE_MODEL:
+        raise InputError(f"model.builtin: unknown built-in model '{m['builtin']}'; the built-in model is '{VEHICLE_MODEL}'")
+    if [s["name"] for s in m["states"]] != VEHICLE_STATES:
+        raise InputError(f"model.states: the built-in vehicle's states are {VEHICLE_STATES}, in this order")
+    if [c["name"] for c in m.get("controls", [])] != VEHICLE_CONTROLS:
+        raise InputError(f"model.controls: the built-in vehicle's controls are {VEHICLE_CONTROLS}, in this order")
+    if m.get("dynamics"):
+        raise InputError("model.dynamics: the built-in vehicle brings its own equations of motion")
+    params = m.get("parameters")
+    if isinstance(params, str):  # a file relative to the problem file
+        params = os.path.join(os.path.dirname(os.path.abspath(path)), params)
+    try:
+        return hypersonic_vehicle.load_parameters(params)
+    except (OSError, ValueError) as e:
+        raise InputError(f"model.parameters: {e}")
+
+
 class Problem:
     """Everything the NLP needs, read from a problem file."""
 
-    def __init__(self, path, intervals=None):
+    def __init__(self, path, intervals=None, validity=True):
         with open(path) as fh:
             d = json.load(fh)
         m = d["model"]
-        if "builtin" in m:
-            raise InputError(f"{path}: the built-in vehicle model has no CasADi version yet")
+        self.vehicle = builtin_vehicle(m, path)
+        self.base = os.path.dirname(os.path.abspath(path))
+        self.units = ([s.get("unit", "") for s in m["states"]], [c.get("unit", "") for c in m.get("controls", [])])
         self.name = d.get("name") or path.rsplit("/", 1)[-1].rsplit(".", 1)[0]
         self.states = [s["name"] for s in m["states"]]
         self.controls = [c["name"] for c in m.get("controls", [])]
@@ -507,6 +544,8 @@ class Problem:
         self.steps = int(tr.get("steps", 4))
         so = d.get("solver", {})
         self.max_iterations = int(so.get("max_iterations", 200))
+        if self.vehicle is not None:
+            self.max_iterations = VEHICLE_MAX_ITER
         self.tolerance = float(so.get("tolerance", 1e-8))
         self.acceptable_tolerance = float(so.get("acceptable_tolerance", 1e-6))
         self.acceptable_iterations = int(so.get("acceptable_iterations", 15))
@@ -531,7 +570,13 @@ class Problem:
         for df in m.get("definitions", []):
             env[df["name"]] = evaluate(parse(df["expr"]), env, self.tables)
         point = lambda text: evaluate(parse(text), env, self.tables)
-        f = ca.vertcat(*[point(m["dynamics"][s]) for s in self.states])
+        if self.vehicle is not None:
+            # user_model.rs: state_rates(vehicle, [h, V, gamma, W], [alpha, phi]); NaN where
+            # ascent's model returns an error (validity=True), so that IPOPT cuts back its
+            # step where ascent's SQP rejects the trial point.
+            f = hypersonic_vehicle.state_rates(self.vehicle, x, u, validity_nan=validity)
+        else:
+            f = ca.vertcat(*[point(m["dynamics"][s]) for s in self.states])
         obj = d["objective"]
         self.maximize = "maximize" in obj
         sign = -1.0 if self.maximize else 1.0
@@ -602,9 +647,12 @@ class Problem:
 
     # -- the initial guess (convert.rs initial_guess, shooting/src/guess.rs) --
     def guess_nodes(self, F):
+        """(node states, node controls, tf), N + 1 of each, clipped as guess.rs does."""
         g = self.guess_spec
         method = g.get("method", "linear")
         nx, nu, N = self.nx, self.nu, self.N
+        if method == "result":
+            return self.trajectory_guess(os.path.join(self.base, g["file"]))
         gi, gf, gc = g.get("initial", {}), g.get("final", {}), g.get("controls", {})
         controls = []
         for i, c in enumerate(self.controls):
@@ -644,10 +692,40 @@ class Problem:
                 states.append(cur)
         else:
             raise InputError(f"guess method {method!r} is not supported by the peer")
+        return self.clip_guess(states, [controls] * (N + 1), tf)
+
+    def clip_guess(self, states, controls, tf):
         states = [self.clip_state(k, s) for k, s in enumerate(states)]
-        controls = [min(max(v, self.u_lo[i]), self.u_hi[i]) for i, v in enumerate(controls)]
+        controls = [[min(max(v, self.u_lo[i]), self.u_hi[i]) for i, v in enumerate(u)] for u in controls]
         tf = min(max(tf, self.tf_lo), self.tf_hi)
         return states, controls, tf
+
+    def trajectory_guess(self, path):
+        """The `result` guess method (convert.rs, guess.rs InitialGuess::Trajectory): the
+        nodes of a result file (of `ascent solve`, or written by --write-result), picked by
+        state and control name, interpolated linearly in normalized time t / t_last onto
+        tau_k = k / N; a free final time takes the file's last time."""
+        with open(path) as fh:
+            r = json.load(fh)
+        si = [[s["name"] for s in r["states"]].index(n) for n in self.states]
+        ci = [[c["name"] for c in r["controls"]].index(n) for n in self.controls]
+        times = r["nodes"]["times"]
+        xs = [[x[i] for i in si] for x in r["nodes"]["states"]]
+        us = [[u[i] for i in ci] for u in r["nodes"]["controls"]]
+        grid = [(t - times[0]) / (times[-1] - times[0]) for t in times]
+
+        def interpolate(values, s):
+            if s <= grid[0]:
+                return list(values[0])
+            i = next((j for j, gj in enumerate(grid) if gj > s), len(grid))
+            if i >= len(grid):
+                return list(values[-1])
+            w = (s - grid[i - 1]) / (grid[i] - grid[i - 1])
+            return [a + (b - a) * w for a, b in zip(values[i - 1], values[i])]
+
+        tau = [k / self.N for k in range(self.N + 1)]
+        tf = times[-1] - times[0] if self.free_time else self.tf_guess
+        return self.clip_guess([interpolate(xs, t) for t in tau], [interpolate(us, t) for t in tau], tf)
 
     def node_bounds(self, k):
         lo, hi = list(self.x_lo), list(self.x_hi)
@@ -728,19 +806,54 @@ def build_nlp(p):
     for k in range(N + 1):
         w0 += [v / s for v, s in zip(states[k], p.x_scale)]
         if k < ncontrol_nodes:
-            w0 += [v / s for v, s in zip(controls, p.u_scale)]
+            w0 += [v / s for v, s in zip(controls[k], p.u_scale)]
     if p.free_time:
         w0.append(tf / st)
     return nlp, {"x0": w0, "lbx": lbw, "ubx": ubw, "lbg": lbg, "ubg": ubg}
 
 
-def solve(path, intervals=None, repeat=1, expand="auto"):
-    p = Problem(path, intervals)
+def write_result(path, p, sol, stats, objective):
+    """The IPOPT solution as a result file that ascent's `result` guess method reads
+    (crates/problem/src/result.rs ResultTrajectory: states, controls, nodes), plus the
+    objective and status."""
+    x = [float(v) for v in sol["x"].full().ravel()]
+    N, nx, nu = p.N, p.nx, p.nu
+    ncontrol_nodes = N + 1 if p.linear_controls else N
+    T = x[-1] * p.tf_guess if p.free_time else p.tf_guess
+    pos, states, controls = 0, [], []
+    for k in range(N + 1):
+        states.append([x[pos + i] * p.x_scale[i] for i in range(nx)])
+        pos += nx
+        if k < ncontrol_nodes:
+            controls.append([x[pos + i] * p.u_scale[i] for i in range(nu)])
+            pos += nu
+    if not p.linear_controls:
+        controls.append(list(controls[-1]))  # node N holds the last interval's control, as ascent writes it
+    out = {
+        "problem": p.name, "solver": "CasADi + IPOPT (validation/peers/casadi)",
+        "status": stats["return_status"], "objective": objective, "final_time": T,
+        "iterations": int(stats["iter_count"]),
+        "states": [{"name": n, "unit": u} for n, u in zip(p.states, p.units[0])],
+        "controls": [{"name": n, "unit": u} for n, u in zip(p.controls, p.units[1])],
+        "nodes": {"times": [T * k / N for k in range(N + 1)], "states": states, "controls": controls},
+    }
+    with open(path, "w") as fh:
+        json.dump(out, fh, indent=1)
+        fh.write("\n")
+
+
+def solve(path, intervals=None, repeat=1, expand="auto", max_iter=None, validity=True,
+          guess_result=None, result_path=None, ipopt_options=None):
+    p = Problem(path, intervals, validity)
+    if guess_result is not None:
+        p.guess_spec = {"method": "result", "file": os.path.abspath(guess_result)}
+    if max_iter is not None:
+        p.max_iterations = max_iter
     if expand == "auto":
         # Measured on this machine: expanding the whole NLP to SX is faster (about 2x) for
         # the table-free problems; with tables (min-time-to-climb) the MX graph of calls to
         # the SX interval function is faster (1.24 s against 1.80 s).
-        expand = not p.tables
+        expand = not p.tables and p.vehicle is None
     else:
         expand = expand == "yes"
     nlp, args = build_nlp(p)
@@ -748,6 +861,8 @@ def solve(path, intervals=None, repeat=1, expand="auto"):
         "expand": expand,
         "print_time": False,
         "record_time": True,
+        # NaN outside the vehicle's validity: IPOPT cuts its step back; no warning per cut.
+        "show_eval_warnings": False,
         "ipopt": {
             "print_level": 0,
             "tol": p.tolerance,
@@ -757,6 +872,7 @@ def solve(path, intervals=None, repeat=1, expand="auto"):
             "sb": "yes",
         },
     }
+    opts["ipopt"].update(ipopt_options or {})
     solver = ca.nlpsol("solver", "ipopt", nlp, opts)
     times, outer = [], []
     for _ in range(repeat):
@@ -767,6 +883,8 @@ def solve(path, intervals=None, repeat=1, expand="auto"):
         times.append(stats["t_wall_total"])
     f = float(sol["f"]) * p.objective_scale
     objective = -f if p.maximize else f
+    if result_path is not None:
+        write_result(result_path, p, sol, stats, objective)
     return {
         "problem": p.name,
         "intervals": p.N,
@@ -779,6 +897,8 @@ def solve(path, intervals=None, repeat=1, expand="auto"):
         "expand": expand,
         "variables": int(nlp["x"].numel()),
         "constraints": int(nlp["g"].numel()),
+        "final_time": float(sol["x"][-1]) * p.tf_guess if p.free_time else p.tf_guess,
+        "max_iter": p.max_iterations,
     }
 
 
@@ -791,9 +911,31 @@ def main():
     ap.add_argument("--expand", choices=["auto", "yes", "no"], default="auto",
                     help="expand the NLP to SX (yes), keep MX calls of the SX interval function (no), "
                          "or auto: yes unless the model has tables")
+    ap.add_argument("--max-iter", type=int, default=None,
+                    help=f"IPOPT max_iter (default: solver.max_iterations of the file; {VEHICLE_MAX_ITER} for the built-in vehicle)")
+    ap.add_argument("--no-validity", action="store_true",
+                    help="built-in vehicle: evaluate the model outside its validity range instead of returning NaN there")
+    ap.add_argument("--guess-result", metavar="RESULT.json", default=None,
+                    help="start from the nodes of a result file (ascent's `result` guess method) instead of the file's guess")
+    ap.add_argument("--write-result", metavar="RESULT.json", default=None,
+                    help="write the IPOPT solution's nodes as a result file (usable as ascent's `result` guess)")
+    ap.add_argument("--ipopt", metavar="OPTION=VALUE", action="append", default=[],
+                    help="extra IPOPT option (repeatable), e.g. --ipopt mu_strategy=adaptive")
     a = ap.parse_args()
+    extra = {}
+    for item in a.ipopt:
+        key, _, value = item.partition("=")
+        for cast in (int, float):
+            try:
+                value = cast(value)
+                break
+            except ValueError:
+                pass
+        extra[key] = value
     try:
-        r = solve(a.problem, a.intervals, max(1, a.repeat), expand=a.expand)
+        r = solve(a.problem, a.intervals, max(1, a.repeat), expand=a.expand, max_iter=a.max_iter,
+                  validity=not a.no_validity, guess_result=a.guess_result, result_path=a.write_result,
+                  ipopt_options=extra)
     except InputError as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
@@ -801,7 +943,8 @@ def main():
         print(json.dumps(r))
     else:
         print(f"{r['problem']}: N = {r['intervals']}, status {r['status']}, objective {r['objective']:.12g}, "
-              f"iterations {r['iterations']}, median IPOPT wall time {r['median_solver_seconds']:.4f} s "
+              f"final time {r['final_time']:.10g}, iterations {r['iterations']} (max_iter {r['max_iter']}), "
+              f"median IPOPT wall time {r['median_solver_seconds']:.4f} s "
               f"(t_wall_total over {max(1, a.repeat)} solve(s))")
 
 

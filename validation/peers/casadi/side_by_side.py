@@ -5,8 +5,9 @@ For each problem file, runs `ascent solve` (its result JSON gives the objective 
 precision, the SQP iterations and solve_seconds: the SQP's own total, transcription set-up
 excluded) and the peer `ascent_casadi.py --json` (IPOPT's t_wall_total, NLP set-up
 excluded) alternately --repeat times each, and prints a Markdown table of medians and the
-ratio peer / ascent. With --intervals N, the problem is copied to a temporary file with
-transcription.intervals = N (user models only: they refer to no other file).
+ratio peer / ascent. Problems with the built-in vehicle model run too (the peer's CasADi
+vehicle is hypersonic_vehicle.py). With --intervals N, the problem is copied to a temporary
+file with transcription.intervals = N (and a vehicle parameter file path made absolute).
 
 Usage: side_by_side.py [PROBLEMS...] [--repeat K] [--intervals N] [--ascent PATH]
 """
@@ -58,11 +59,11 @@ def main():
         for problem in problems:
             with open(problem) as fh:
                 d = json.load(fh)
-            if "builtin" in d["model"]:
-                print(f"skipping {problem}: the built-in vehicle has no CasADi version yet", file=sys.stderr)
-                continue
             if a.intervals:
                 d.setdefault("transcription", {})["intervals"] = a.intervals
+                params = d["model"].get("parameters")
+                if isinstance(params, str):
+                    d["model"]["parameters"] = os.path.join(os.path.dirname(os.path.abspath(problem)), params)
                 problem = os.path.join(workdir, os.path.basename(problem))
                 with open(problem, "w") as fh:
                     json.dump(d, fh)

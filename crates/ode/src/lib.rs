@@ -23,6 +23,7 @@ mod error;
 mod integrate;
 mod method;
 mod rk_step;
+mod second_order_dual;
 mod sensitivity;
 mod step_sequence;
 mod system;
@@ -34,6 +35,11 @@ pub use dense_matrix::DenseMatrix;
 pub use error::{IntegrationError, IntegrationErrorKind};
 pub use integrate::{integrate, Integration};
 pub use method::{AdaptiveOptions, Method};
+pub use second_order_dual::{
+    packed_len, SecondOrderDual, SecondOrderDual1, SecondOrderDual10, SecondOrderDual11,
+    SecondOrderDual12, SecondOrderDual2, SecondOrderDual3, SecondOrderDual4, SecondOrderDual5,
+    SecondOrderDual6, SecondOrderDual7, SecondOrderDual8, SecondOrderDual9,
+};
 pub use sensitivity::{
     first_order_sensitivity, second_order_sensitivity, DirectionalSensitivity,
     FirstOrderSensitivity, SecondOrderSensitivity, SecondOrderTensor, MAX_VECTOR_INPUTS,

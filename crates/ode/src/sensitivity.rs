@@ -6,7 +6,9 @@
 //! For a free final time with a time-dependent right-hand side, scale time into the dynamics
 //! (`dx/dtau = T f(tau T, x, p)`, T a parameter) so that T enters as a parameter.
 
-use num_dual::{Derivative, Dual2SVec64, Dual2_64, Dual64, HyperDual64};
+use num_dual::{Dual2_64, Dual64, HyperDual64};
+
+use crate::second_order_dual::SecondOrderDual;
 
 use crate::dense_matrix::DenseMatrix;
 use crate::error::{IntegrationError, IntegrationErrorKind};
@@ -194,9 +196,8 @@ impl StepSequence {
 
     /// Like [`second_order`](Self::second_order), differentiating only the selected inputs
     /// (rows and columns of the others are zero). For up to [`MAX_VECTOR_INPUTS`] selected
-    /// inputs, one pass of a vector second-order dual number (`Dual2SVec64<M>`: value,
-    /// gradient and Hessian of every operation at once); beyond that `m (m + 1)/2`
-    /// `HyperDual64` passes. Both give the same derivatives to rounding.
+    /// inputs, one pass of [`SecondOrderDual`]; beyond that `m (m + 1)/2` `HyperDual64`
+    /// passes (see [`second_order_tensor_selected`](Self::second_order_tensor_selected)).
     #[allow(clippy::too_many_arguments)]
     pub fn second_order_selected<S: OdeSystem>(
         &self,
@@ -227,8 +228,8 @@ impl StepSequence {
     /// End state, Jacobian and the Hessian of every end-state component with respect to the
     /// selected inputs of `(x0, p, length)` (rows and columns of the others are zero). For up
     /// to [`MAX_VECTOR_INPUTS`] selected inputs, one pass of a vector second-order dual number
-    /// (`Dual2SVec64<M>`: value, gradient and Hessian of every operation at once); beyond that
-    /// `m (m + 1)/2` `HyperDual64` passes. Both give the same derivatives to rounding.
+    /// ([`SecondOrderDual`]: value, gradient and packed Hessian of every operation at once);
+    /// beyond that `m (m + 1)/2` `HyperDual64` passes. Both give the same derivatives to rounding.
     pub fn second_order_tensor_selected<S: OdeSystem>(
         &self,
         system: &S,
@@ -250,14 +251,14 @@ impl StepSequence {
             inputs: &inputs,
         };
         macro_rules! vector_pass {
-            ($($m:literal)*) => {
+            ($($m:literal $l:literal)*) => {
                 match inputs.len() {
-                    $($m => self.second_order_vector::<S, $m>(system, &args),)*
+                    $($m => self.second_order_vector::<S, $m, $l>(system, &args),)*
                     _ => self.second_order_hyperdual(system, &args),
                 }
             };
         }
-        let tensor = vector_pass!(1 2 3 4 5 6 7 8 9 10 11 12)?;
+        let tensor = vector_pass!(1 1 2 3 3 6 4 10 5 15 6 21 7 28 8 36 9 45 10 55 11 66 12 78)?;
         check_finite(&tensor.jacobian.data, t0 + length, &tensor.x_end)?;
         for h in &tensor.hessians {
             check_finite(&h.data, t0 + length, &tensor.x_end)?;
@@ -265,8 +266,9 @@ impl StepSequence {
         Ok(tensor)
     }
 
-    /// The second-order pass on `Dual2SVec64<M>`, `M` = number of selected inputs.
-    fn second_order_vector<S: OdeSystem, const M: usize>(
+    /// The second-order pass on [`SecondOrderDual<M, L>`], `M` = number of selected inputs,
+    /// `L = M (M + 1)/2`.
+    fn second_order_vector<S: OdeSystem, const M: usize, const L: usize>(
         &self,
         system: &S,
         a: &SecondOrderArgs<'_>,
@@ -275,27 +277,20 @@ impl StepSequence {
         let nz = nx + a.p.len() + 1;
         let (xs, ps, len) = seeded(a.x0, a.p, a.length, |i, v| {
             match a.inputs.iter().position(|&j| j == i) {
-                Some(d) => Dual2SVec64::<M>::from_re(v).derivative(d),
-                None => Dual2SVec64::<M>::from_re(v),
+                Some(d) => SecondOrderDual::<M, L>::variable(v, d),
+                None => SecondOrderDual::<M, L>::constant(v),
             }
         });
         let end = self.propagate(system, a.t0, len, &xs, &ps)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut hessians = vec![DenseMatrix::zeros(nz, nz); nx];
         for (k, e) in end.iter().enumerate() {
-            if let Derivative(Some(g)) = &e.v1 {
-                for (d, &j) in a.inputs.iter().enumerate() {
-                    jacobian.set(k, j, g[d]);
-                }
-            }
-            if let Derivative(Some(h)) = &e.v2 {
-                // v2 is symmetric up to rounding; store it exactly symmetric
-                for (da, &ja) in a.inputs.iter().enumerate() {
-                    for (db, &jb) in a.inputs.iter().enumerate().skip(da) {
-                        let v = 0.5 * (h[(da, db)] + h[(db, da)]);
-                        hessians[k].set(ja, jb, v);
-                        hessians[k].set(jb, ja, v);
-                    }
+            for (da, &ja) in a.inputs.iter().enumerate() {
+                jacobian.set(k, ja, e.gradient[da]);
+                for (db, &jb) in a.inputs.iter().enumerate().skip(da) {
+                    let v = e.hessian[SecondOrderDual::<M, L>::packed_index(da, db)];
+                    hessians[k].set(ja, jb, v);
+                    hessians[k].set(jb, ja, v);
                 }
             }
         }
@@ -458,8 +453,8 @@ mod tests {
                 jacobian: reference.jacobian,
             };
             let vector = match inputs.len() {
-                6 => steps.second_order_vector::<_, 6>(&Nonlinear, &args),
-                _ => steps.second_order_vector::<_, 4>(&Nonlinear, &args),
+                6 => steps.second_order_vector::<_, 6, 21>(&Nonlinear, &args),
+                _ => steps.second_order_vector::<_, 4, 10>(&Nonlinear, &args),
             }
             .unwrap();
             let vector = SecondOrderSensitivity {
@@ -467,7 +462,12 @@ mod tests {
                 x_end: vector.x_end,
                 jacobian: vector.jacobian,
             };
-            assert_eq!(vector.x_end, reference.x_end);
+            // the vector pass computes values exactly as the f64 pass does
+            let plain = steps.propagate(&Nonlinear, 0.2, 0.8, &x0, &p).unwrap();
+            assert_eq!(vector.x_end, plain);
+            for (a, b) in vector.x_end.iter().zip(&reference.x_end) {
+                assert!((a - b).abs() <= 1e-14 * (1.0 + b.abs()), "value {a} vs {b}");
+            }
             let scale = reference
                 .weighted_hessian
                 .data

@@ -51,8 +51,21 @@ pub fn run(path: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u8 {
             code = OUTPUT_ERROR;
         }
     }
+    let parameters: String = result
+        .static_parameter_units
+        .iter()
+        .map(|p| {
+            let value = result.static_parameters.get(&p.name).copied().flatten();
+            format!(
+                ", {} = {} {}",
+                p.name,
+                value.map_or("NaN".to_string(), |v| format!("{v:.10}")),
+                p.unit
+            )
+        })
+        .collect();
     println!(
-        "{}: status {}, {} {}, final time {}, {} iterations, {:.3} s; result in {}",
+        "{}: status {}, {} {}, final time {}{parameters}, {} iterations, {:.3} s; result in {}",
         result.problem,
         result.status,
         result.sense,

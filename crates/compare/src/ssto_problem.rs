@@ -110,5 +110,6 @@ pub fn energy_state_guess(
         times,
         states,
         controls,
+        parameters: Vec::new(),
     }
 }

@@ -20,7 +20,14 @@ impl OcpModel for Brachistochrone {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (s, c) = u[0].sin_cos();
         dx[0] = x[2] * s;
         dx[1] = x[2] * c;
@@ -38,7 +45,14 @@ impl OcpModel for Goddard {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (h, v, m) = (x[0], x[1], x[2]);
         let drag = v * v * ((h - 1.0) * -500.0).exp() * 310.0;
         dx[0] = v;
@@ -73,14 +87,14 @@ fn bench_pair<R: OcpModel, D: Scalar>(
     let mut dx = [D::from(0.0); 3];
     c.bench_function(&format!("{name}/{scalar}/rust"), |b| {
         b.iter(|| {
-            rust.dynamics(black_box(t), black_box(&x), black_box(&u), &mut dx)
+            rust.dynamics(black_box(t), black_box(&x), black_box(&u), &[], &mut dx)
                 .unwrap();
             black_box(&dx);
         })
     });
     c.bench_function(&format!("{name}/{scalar}/user"), |b| {
         b.iter(|| {
-            user.dynamics(black_box(t), black_box(&x), black_box(&u), &mut dx)
+            user.dynamics(black_box(t), black_box(&x), black_box(&u), &[], &mut dx)
                 .unwrap();
             black_box(&dx);
         })

@@ -1,10 +1,11 @@
 //! Name resolution and compilation of syntax trees into tape instructions.
 //!
 //! Two contexts: *point* expressions (dynamics, definitions, path constraints, integrands)
-//! see `t`, states, controls, definitions, constants and tables; *endpoint* expressions
-//! (the objective's Mayer part, boundary constraints) see `initial(x)`, `final(x)`, `tf`
-//! and constants. Argument slices of a point tape: 0 = `[t]`, 1 = states, 2 = controls; of
-//! an endpoint tape: 0 = initial states, 1 = final states, 2 = `[tf]`.
+//! see `t`, states, controls, static parameters, definitions, constants and tables;
+//! *endpoint* expressions (the objective's Mayer part, boundary constraints) see
+//! `initial(x)`, `final(x)`, `tf`, static parameters and constants. Argument slices of a
+//! point tape: 0 = `[t]`, 1 = states, 2 = controls, 3 = static parameters; of an endpoint
+//! tape: 0 = initial states, 1 = final states, 2 = `[tf]`, 3 = static parameters.
 
 use crate::expression::{BinaryOp, Expr};
 use crate::tape::{Function1, Op, TapeBuilder};
@@ -36,6 +37,8 @@ pub struct Names {
     pub states: Vec<String>,
     /// Control names in order.
     pub controls: Vec<String>,
+    /// Static parameter names in order (constant in time, usable in every expression).
+    pub parameters: Vec<String>,
     /// Definitions in order, parsed.
     pub definitions: Vec<(String, Expr)>,
     /// Tables by name.
@@ -124,12 +127,14 @@ impl<'n, 't> Compiler<'n, 't> {
                 list.push("t".into());
                 list.extend(n.states.iter().cloned());
                 list.extend(n.controls.iter().cloned());
+                list.extend(n.parameters.iter().cloned());
                 list.extend(n.definitions[..v].iter().map(|d| d.0.clone()));
             }
             None => {
                 list.push("tf".into());
                 list.extend(n.states.iter().map(|s| format!("initial({s})")));
                 list.extend(n.states.iter().map(|s| format!("final({s})")));
+                list.extend(n.parameters.iter().cloned());
             }
         }
         list.extend(n.constants.iter().map(|c| c.0.clone()));
@@ -149,6 +154,10 @@ impl<'n, 't> Compiler<'n, 't> {
         }
         if name == "pi" {
             return Ok(self.builder.push(Op::Const(std::f64::consts::PI)));
+        }
+        if let Some(i) = n.parameters.iter().position(|s| s == name) {
+            // constant in time: the same input in point and endpoint expressions
+            return Ok(self.builder.push(Op::Input(3, i as u32)));
         }
         let state = n.states.iter().position(|s| s == name);
         let control = n.controls.iter().position(|s| s == name);
@@ -267,6 +276,14 @@ impl<'n, 't> Compiler<'n, 't> {
             if let Expr::Name { name: s, column: c } = &args[0] {
                 if let Some(i) = self.names.states.iter().position(|x| x == s) {
                     return Ok(self.builder.push(Op::Input(source, i as u32)));
+                }
+                if self.names.parameters.contains(s) {
+                    return err(
+                        *c,
+                        format!(
+                            "'{s}' is a static parameter, constant in time: write {s} instead of {name}({s})"
+                        ),
+                    );
                 }
                 return err(
                     *c,

@@ -57,6 +57,8 @@ pub struct CompiledProblem {
     pub states: Vec<NamedUnit>,
     /// Controls with units.
     pub controls: Vec<NamedUnit>,
+    /// Static parameters with units, in the order of `model.static_parameters`.
+    pub parameters: Vec<NamedUnit>,
     /// Definition names.
     pub definitions: Vec<String>,
     /// Path constraint names.
@@ -83,6 +85,12 @@ fn builtin_vehicle(
         }
         return Ok(None);
     };
+    if !model.static_parameters.is_empty() {
+        return Err(InputError::new(
+            "model.static_parameters",
+            format!("the built-in model '{builtin}' takes no static parameters; remove model.static_parameters, or write the model as a user model (states, controls, dynamics) to optimize parameters"),
+        ));
+    }
     if builtin != VEHICLE_MODEL {
         return Err(InputError::new(
             "model.builtin",
@@ -513,6 +521,9 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
     for (i, s) in model.controls.iter().enumerate() {
         declare(&s.name, format!("model.controls[{i}].name"))?;
     }
+    for (i, s) in model.static_parameters.iter().enumerate() {
+        declare(&s.name, format!("model.static_parameters[{i}].name"))?;
+    }
     for (i, d) in model.definitions.iter().enumerate() {
         declare(&d.name, format!("model.definitions[{i}].name"))?;
     }
@@ -537,6 +548,11 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             .collect(),
         states: model.states.iter().map(|s| s.name.clone()).collect(),
         controls: model.controls.iter().map(|s| s.name.clone()).collect(),
+        parameters: model
+            .static_parameters
+            .iter()
+            .map(|s| s.name.clone())
+            .collect(),
         definitions: Vec::new(),
         tables: table_refs,
     };
@@ -552,6 +568,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
     }
     let nx = names.states.len();
     let nu = names.controls.len();
+    let np = names.parameters.len();
 
     // Variable bounds and scales.
     let mut state_bounds = Bounds::free(nx);
@@ -580,6 +597,9 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             .unwrap_or(1.0);
         control_scale[i] = check_scale(&format!("{p}.scale"), s.scale, default)?;
     }
+
+    let (parameter_bounds, parameter_scale, parameter_guess) =
+        static_parameters(&model.static_parameters)?;
 
     // Dynamics (the built-in vehicle brings its own).
     for name in model.dynamics.keys().filter(|_| vehicle.is_none()) {
@@ -753,11 +773,13 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         &initial_bounds,
         &final_bounds,
         &control_bounds,
+        &parameter_guess,
     )?;
 
     let user_model = UserModel {
         nx,
         nu,
+        np,
         tables: tables.clone(),
         dynamics,
         vehicle,
@@ -775,6 +797,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             control: control_bounds,
             path: path_bounds,
             boundary: boundary_bounds,
+            parameter: parameter_bounds,
         },
         final_time,
         scaling: Scaling {
@@ -784,6 +807,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             objective: objective_scale,
             path: path_scale,
             boundary: boundary_scale,
+            parameter: parameter_scale,
         },
     };
     let unit = |v: &VariableSpec| NamedUnit {
@@ -810,6 +834,14 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         sense,
         states: model.states.iter().map(unit).collect(),
         controls: model.controls.iter().map(unit).collect(),
+        parameters: model
+            .static_parameters
+            .iter()
+            .map(|p| NamedUnit {
+                name: p.name.clone(),
+                unit: p.unit.clone(),
+            })
+            .collect(),
         definitions: model.definitions.iter().map(|d| d.name.clone()).collect(),
         path_constraints: named(&file.path_constraints, "path_constraints"),
         boundary_constraints: named(&file.boundary_constraints, "boundary_constraints"),
@@ -899,6 +931,79 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
     Ok(o)
 }
 
+/// Bounds, scales and guesses of `model.static_parameters`. A guess is `Some` when the file
+/// gives one (checked within the bounds); `None` takes the value of a `result` guess file if
+/// it has one, else the default (the middle of finite bounds, else 0 clipped into them).
+fn static_parameters(
+    list: &[StaticParameterSpec],
+) -> Result<(Bounds, Vec<f64>, Vec<ParameterGuess>), InputError> {
+    let mut bounds = Bounds::free(list.len());
+    let mut scales = Vec::new();
+    let mut guesses = Vec::new();
+    for (i, s) in list.iter().enumerate() {
+        let p = format!("model.static_parameters[{i}]");
+        for (key, v) in [("lower", s.lower), ("upper", s.upper), ("guess", s.guess)] {
+            if v.is_some_and(f64::is_nan) {
+                return Err(InputError::new(
+                    format!("{p}.{key}"),
+                    "is NaN; give a number (omit a bound for none)",
+                ));
+            }
+        }
+        let (lo, hi) = check_bounds(&p, s.lower, s.upper)?;
+        if lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+            return Err(InputError::new(
+                p,
+                format!("bounds [{lo}, {hi}] leave no finite value; correct them"),
+            ));
+        }
+        bounds.lower[i] = lo;
+        bounds.upper[i] = hi;
+        let default = finite_mid(lo, hi)
+            .map(|_| lo.abs().max(hi.abs()))
+            .filter(|v| *v > 0.0)
+            .unwrap_or(1.0);
+        scales.push(check_scale(&format!("{p}.scale"), s.scale, default)?);
+        if let Some(g) = s.guess {
+            if !(g.is_finite() && g >= lo && g <= hi) {
+                return Err(InputError::new(
+                    format!("{p}.guess"),
+                    format!(
+                        "= {g} lies outside the bounds [{lo}, {hi}] of static parameter '{}'; give a guess within them",
+                        s.name
+                    ),
+                ));
+            }
+        }
+        guesses.push(ParameterGuess {
+            name: s.name.clone(),
+            given: s.guess,
+            lower: lo,
+            upper: hi,
+        });
+    }
+    Ok((bounds, scales, guesses))
+}
+
+/// A static parameter's guess as the file gives it, with its bounds.
+struct ParameterGuess {
+    name: String,
+    given: Option<f64>,
+    lower: f64,
+    upper: f64,
+}
+
+impl ParameterGuess {
+    /// The given guess, else `fallback` (clipped into the bounds), else the default.
+    fn value(&self, fallback: Option<f64>) -> f64 {
+        self.given
+            .or(fallback
+                .filter(|v| v.is_finite())
+                .map(|v| v.clamp(self.lower, self.upper)))
+            .unwrap_or_else(|| ascent_shooting::default_parameter_guess(self.lower, self.upper))
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn initial_guess(
     g: &GuessSpec,
@@ -909,7 +1014,9 @@ fn initial_guess(
     initial: &Bounds,
     final_bounds: &Bounds,
     control_bounds: &Bounds,
+    parameter_guess: &[ParameterGuess],
 ) -> Result<InitialGuess, InputError> {
+    let parameters: Vec<f64> = parameter_guess.iter().map(|p| p.value(None)).collect();
     let check_keys = |section: &str, map: &BTreeMap<String, f64>, list: &[String], what: &str| {
         for key in map.keys() {
             if !list.contains(key) {
@@ -997,6 +1104,7 @@ fn initial_guess(
                 initial: x0,
                 final_state: xf,
                 control: controls,
+                parameters,
             })
         }
         GuessMethod::Simulate => {
@@ -1009,6 +1117,7 @@ fn initial_guess(
             Ok(InitialGuess::Simulation {
                 initial: x0,
                 control: controls,
+                parameters,
             })
         }
         GuessMethod::Result => {
@@ -1043,7 +1152,12 @@ fn initial_guess(
             if n < 2 || r.nodes.states.len() != n || r.nodes.controls.len() != n {
                 return Err(InputError::new("guess.file", "the result's nodes are incomplete (times, states and controls must have the same length >= 2)"));
             }
+            let parameters = parameter_guess
+                .iter()
+                .map(|p| p.value(r.static_parameters.get(&p.name).copied().flatten()))
+                .collect();
             Ok(InitialGuess::Trajectory {
+                parameters,
                 times: r.nodes.times.clone(),
                 states: r
                     .nodes

@@ -50,7 +50,8 @@ pub struct ProblemFile {
     pub guess: GuessSpec,
 }
 
-/// The model: either `builtin` (with `parameters`) or the user-model keys.
+/// The model: either `builtin` (with `parameters`, the vehicle's parameter file) or the
+/// user-model keys (with `static_parameters`, constant optimization parameters).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
@@ -69,6 +70,10 @@ pub struct ModelSpec {
     /// The controls, in order.
     #[serde(default)]
     pub controls: Vec<VariableSpec>,
+    /// Static parameters, in order: values constant over the whole trajectory, chosen by the
+    /// optimizer within their bounds, usable by name in every expression (user models only).
+    #[serde(default)]
+    pub static_parameters: Vec<StaticParameterSpec>,
     /// Named intermediate expressions, evaluated in order.
     #[serde(default)]
     pub definitions: Vec<DefinitionSpec>,
@@ -106,6 +111,30 @@ pub struct VariableSpec {
     /// Scale (default max(|lower|, |upper|) when both are finite, else 1).
     #[serde(default)]
     pub scale: Option<f64>,
+}
+
+/// A static (constant) optimization parameter.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StaticParameterSpec {
+    /// Name used in expressions (unique among all names of the model).
+    pub name: String,
+    /// Unit (informative; reported in the result).
+    pub unit: String,
+    /// Lower bound, in `unit` (omitted: none).
+    #[serde(default)]
+    pub lower: Option<f64>,
+    /// Upper bound, in `unit` (omitted: none).
+    #[serde(default)]
+    pub upper: Option<f64>,
+    /// Scale, in `unit` (default max(|lower|, |upper|) when both are finite and not both 0,
+    /// else 1).
+    #[serde(default)]
+    pub scale: Option<f64>,
+    /// Initial guess, in `unit`, within the bounds (default: the value of a `result` guess
+    /// file, else the middle of finite bounds, else 0 clipped into the bounds).
+    #[serde(default)]
+    pub guess: Option<f64>,
 }
 
 /// A named definition.

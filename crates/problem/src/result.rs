@@ -1,5 +1,6 @@
 //! The result file: serde structs built from an [`OcpSolution`], written atomically.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -49,6 +50,11 @@ pub struct ConstraintViolations {
 pub struct Multipliers {
     /// Costate estimates at t_1..t_N (continuity multipliers in physical units).
     pub costates: Vec<Vec<f64>>,
+    /// Multipliers of the static-parameter chain rows `p_k - p_{k+1} = 0` of intervals
+    /// 0..N-1 (one value per static parameter, scaled like `costates`; empty vectors without
+    /// static parameters).
+    #[serde(default)]
+    pub parameter_costates: Vec<Vec<f64>>,
     /// Multiplier of every NLP constraint row.
     pub constraints: Vec<f64>,
     /// Multiplier of every NLP variable bound.
@@ -88,6 +94,14 @@ pub struct ResultFile {
     pub objective: Option<f64>,
     /// Final time (model time units).
     pub final_time: f64,
+    /// The optimal static parameters by name, each in the unit of its
+    /// `model.static_parameters` entry (listed in `static_parameter_units`); empty without
+    /// static parameters.
+    #[serde(default)]
+    pub static_parameters: BTreeMap<String, Option<f64>>,
+    /// The static parameters with their units, in the order of the problem file.
+    #[serde(default)]
+    pub static_parameter_units: Vec<NamedUnit>,
     /// SQP iterations.
     pub iterations: usize,
     /// Wall-clock seconds of the SQP solve.
@@ -128,6 +142,13 @@ impl ResultFile {
             sense: problem.sense.as_str().into(),
             objective: finite(objective),
             final_time: solution.final_time,
+            static_parameters: problem
+                .parameters
+                .iter()
+                .zip(&solution.parameters)
+                .map(|(p, v)| (p.name.clone(), finite(*v)))
+                .collect(),
+            static_parameter_units: problem.parameters.clone(),
             iterations: solution.iterations,
             solve_seconds: sqp.timings.total,
             states: problem.states.clone(),
@@ -151,6 +172,7 @@ impl ResultFile {
             },
             multipliers: Multipliers {
                 costates: solution.costates.clone(),
+                parameter_costates: solution.parameter_costates.clone(),
                 constraints: sqp.constraint_multipliers.clone(),
                 bounds: sqp.bound_multipliers.clone(),
             },
@@ -206,4 +228,6 @@ pub(crate) struct ResultTrajectory {
     pub states: Vec<NamedUnit>,
     pub controls: Vec<NamedUnit>,
     pub nodes: TrajectorySamples,
+    #[serde(default)]
+    pub static_parameters: BTreeMap<String, Option<f64>>,
 }

@@ -300,7 +300,7 @@ macro_rules! dispatch {
 }
 
 /// The value of `op` given the registers `r` (used for constant folding).
-fn apply<D: Scalar>(op: &Op, r: &[D], tables: &Tables, inputs: &[&[D]; 3]) -> D {
+fn apply<D: Scalar>(op: &Op, r: &[D], tables: &Tables, inputs: &[&[D]; 4]) -> D {
     dispatch!(*op, r, tables, inputs, |v| v)
 }
 
@@ -347,8 +347,9 @@ pub struct Tape {
 }
 
 impl Tape {
-    /// Evaluates the tape on `inputs` (argument slices 0, 1, 2) and writes the outputs.
-    pub fn eval<D: Scalar>(&self, inputs: [&[D]; 3], tables: &Tables, out: &mut [D]) {
+    /// Evaluates the tape on `inputs` (argument slices 0, 1, 2, 3; see
+    /// [`compile`](crate::compile) for what each holds) and writes the outputs.
+    pub fn eval<D: Scalar>(&self, inputs: [&[D]; 4], tables: &Tables, out: &mut [D]) {
         if self.registers <= STACK_REGISTERS {
             let mut r: ArrayVec<D, STACK_REGISTERS> = ArrayVec::new();
             self.run(&mut r, &inputs, tables, out);
@@ -362,7 +363,7 @@ impl Tape {
     fn run<D: Scalar, R: RegisterFile<D>>(
         &self,
         r: &mut R,
-        inputs: &[&[D]; 3],
+        inputs: &[&[D]; 4],
         tables: &Tables,
         out: &mut [D],
     ) {
@@ -426,7 +427,7 @@ impl<'t> TapeBuilder<'t> {
                 .iter()
                 .map(|c| c.unwrap_or(f64::NAN))
                 .collect();
-            Op::Const(apply(&op, &values, self.tables, &[&[], &[], &[]]))
+            Op::Const(apply(&op, &values, self.tables, &[&[], &[], &[], &[]]))
         } else {
             self.simplify(op)
         };

@@ -15,14 +15,17 @@ pub const VEHICLE_CONTROLS: [&str; 2] = ["alpha", "phi"];
 /// Name of the built-in vehicle model in problem files.
 pub const VEHICLE_MODEL: &str = "generic-hypersonic-vehicle";
 
-/// A user model compiled from a problem file. Point tapes take `[t]`, states, controls;
-/// endpoint tapes take initial states, final states, `[tf]`.
+/// A user model compiled from a problem file. Point tapes take `[t]`, states, controls,
+/// static parameters; endpoint tapes take initial states, final states, `[tf]`, static
+/// parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UserModel {
     /// Number of states.
     pub nx: usize,
     /// Number of controls.
     pub nu: usize,
+    /// Number of static parameters (`model.static_parameters`; 0 for the built-in vehicle).
+    pub np: usize,
     /// The tables the tapes call.
     pub tables: Tables,
     /// `dx/dt` (nx outputs); unused when `vehicle` is set.
@@ -47,7 +50,17 @@ impl OcpModel for UserModel {
     fn control_dim(&self) -> usize {
         self.nu
     }
-    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dxdt: &mut [D]) -> Result<(), RhsError> {
+    fn parameter_dim(&self) -> usize {
+        self.np
+    }
+    fn dynamics<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        p: &[D],
+        dxdt: &mut [D],
+    ) -> Result<(), RhsError> {
         if let Some(vehicle) = &self.vehicle {
             let (r, _) = state_rates(vehicle, [x[0], x[1], x[2], x[3]], [u[0], u[1]])
                 .map_err(|e| RhsError(e.to_string()))?;
@@ -60,37 +73,40 @@ impl OcpModel for UserModel {
             return Ok(());
         }
         self.dynamics
-            .eval([std::slice::from_ref(&t), x, u], &self.tables, dxdt);
+            .eval([std::slice::from_ref(&t), x, u, p], &self.tables, dxdt);
         Ok(())
     }
     fn has_running_cost(&self) -> bool {
         self.running.is_some()
     }
-    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D]) -> D {
+    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
         let mut out = [D::from(0.0)];
         if let Some(tape) = &self.running {
-            tape.eval([std::slice::from_ref(&t), x, u], &self.tables, &mut out);
+            tape.eval([std::slice::from_ref(&t), x, u, p], &self.tables, &mut out);
         }
         out[0]
     }
-    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D) -> D {
+    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D]) -> D {
         let mut out = [D::from(0.0)];
-        self.mayer
-            .eval([x0, xf, std::slice::from_ref(&tf)], &self.tables, &mut out);
+        self.mayer.eval(
+            [x0, xf, std::slice::from_ref(&tf), p],
+            &self.tables,
+            &mut out,
+        );
         out[0]
     }
     fn path_dim(&self) -> usize {
         self.path.outputs()
     }
-    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], out: &mut [D]) {
+    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], out: &mut [D]) {
         self.path
-            .eval([std::slice::from_ref(&t), x, u], &self.tables, out);
+            .eval([std::slice::from_ref(&t), x, u, p], &self.tables, out);
     }
     fn boundary_dim(&self) -> usize {
         self.boundary.outputs()
     }
-    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, out: &mut [D]) {
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D], out: &mut [D]) {
         self.boundary
-            .eval([x0, xf, std::slice::from_ref(&tf)], &self.tables, out);
+            .eval([x0, xf, std::slice::from_ref(&tf), p], &self.tables, out);
     }
 }

@@ -27,7 +27,10 @@ fn one_state(expr: &str) -> CompiledProblem {
 
 fn rhs<D: Scalar>(p: &CompiledProblem, t: D, x: D, u: D) -> D {
     let mut dx = [D::from(0.0)];
-    p.problem.model.dynamics(t, &[x], &[u], &mut dx).unwrap();
+    p.problem
+        .model
+        .dynamics(t, &[x], &[u], &[], &mut dx)
+        .unwrap();
     dx[0]
 }
 
@@ -142,7 +145,14 @@ impl OcpModel for Goddard {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (h, v, m) = (x[0], x[1], x[2]);
         let drag = v * v * ((h - 1.0) * -500.0).exp() * 310.0;
         dx[0] = v;
@@ -165,8 +175,8 @@ fn goddard_user_model_equals_the_rust_model_in_value_and_derivative() {
     let u = [2.1];
     let mut a = [0.0f64; 3];
     let mut b = [0.0f64; 3];
-    p.problem.model.dynamics(0.1, &x, &u, &mut a).unwrap();
-    Goddard.dynamics(0.1, &x, &u, &mut b).unwrap();
+    p.problem.model.dynamics(0.1, &x, &u, &[], &mut a).unwrap();
+    Goddard.dynamics(0.1, &x, &u, &[], &mut b).unwrap();
     for i in 0..3 {
         assert!(
             (a[i] - b[i]).abs() <= 1e-14 * b[i].abs().max(1.0),
@@ -187,10 +197,10 @@ fn goddard_user_model_equals_the_rust_model_in_value_and_derivative() {
         let mut db = [Dual64::from(0.0); 3];
         p.problem
             .model
-            .dynamics(Dual64::from(0.1), &xd, &ud, &mut da)
+            .dynamics(Dual64::from(0.1), &xd, &ud, &[], &mut da)
             .unwrap();
         Goddard
-            .dynamics(Dual64::from(0.1), &xd, &ud, &mut db)
+            .dynamics(Dual64::from(0.1), &xd, &ud, &[], &mut db)
             .unwrap();
         for i in 0..3 {
             assert!((da[i].eps - db[i].eps).abs() <= 1e-12 * db[i].eps.abs().max(1.0));
@@ -200,7 +210,7 @@ fn goddard_user_model_equals_the_rust_model_in_value_and_derivative() {
     let mayer = p
         .problem
         .model
-        .mayer_cost(&[1.0, 0.0, 1.0], &[1.0125, 0.0, 0.6], 0.2);
+        .mayer_cost(&[1.0, 0.0, 1.0], &[1.0125, 0.0, 0.6], 0.2, &[]);
     assert_eq!(mayer, -1.0125);
 }
 
@@ -216,9 +226,9 @@ fn integral_terms_become_the_running_cost() {
     assert!(m.has_running_cost());
     // maximize => minimize -(3 xf - tf) + integral(x^2/4 - 2 u).
     let (x, u) = (0.6f64, -0.3f64);
-    let l = m.running_cost(0.0, &[x], &[u]);
+    let l = m.running_cost(0.0, &[x], &[u], &[]);
     assert!((l - (x * x / 4.0 - 2.0 * u)).abs() < 1e-15, "{l}");
-    let mayer = m.mayer_cost(&[1.0f64], &[0.5], 2.0);
+    let mayer = m.mayer_cost(&[1.0f64], &[0.5], 2.0, &[]);
     assert!((mayer - (-(3.0 * 0.5 - 2.0))).abs() < 1e-15, "{mayer}");
 }
 

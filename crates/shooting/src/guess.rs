@@ -1,4 +1,4 @@
-//! Initial guesses for the node states, controls and final time.
+//! Initial guesses for the node states, controls, static parameters and final time.
 
 use ascent_ode::integrate;
 
@@ -7,6 +7,11 @@ use crate::transcription::{NodeValues, Transcription};
 
 /// How to build the starting point of the NLP. Values are physical (model units); they are
 /// clipped into the bounds.
+///
+/// Every variant carries `parameters`, the static-parameter guess (parameter units, one
+/// value per parameter, copied to every node). An empty vector asks for the default of each
+/// parameter: the midpoint of its bounds when both are finite, else 0 clipped into the
+/// bounds (see [`default_parameter_guess`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum InitialGuess {
     /// States linear in time from `initial` to `final_state`, constant controls.
@@ -17,6 +22,8 @@ pub enum InitialGuess {
         final_state: Vec<f64>,
         /// Control at every node.
         control: Vec<f64>,
+        /// Static parameters (empty: the default).
+        parameters: Vec<f64>,
     },
     /// Forward simulation from `initial` with constant controls: the node states then
     /// satisfy continuity from the start.
@@ -25,6 +32,8 @@ pub enum InitialGuess {
         initial: Vec<f64>,
         /// Control at every node.
         control: Vec<f64>,
+        /// Static parameters (empty: the default).
+        parameters: Vec<f64>,
     },
     /// A trajectory (a previous result, or an energy-state path): samples at ascending
     /// `times` starting at 0, interpolated linearly in normalized time `t / times.last()`.
@@ -36,7 +45,30 @@ pub enum InitialGuess {
         states: Vec<Vec<f64>>,
         /// Control at each sample.
         controls: Vec<Vec<f64>>,
+        /// Static parameters (empty: the default).
+        parameters: Vec<f64>,
     },
+}
+
+impl InitialGuess {
+    /// The static-parameter guess (empty: the default).
+    pub fn parameters(&self) -> &[f64] {
+        match self {
+            InitialGuess::Linear { parameters, .. }
+            | InitialGuess::Simulation { parameters, .. }
+            | InitialGuess::Trajectory { parameters, .. } => parameters,
+        }
+    }
+}
+
+/// The default guess of a parameter bounded by `[lower, upper]`: the midpoint when both
+/// bounds are finite, else 0 clipped into the bounds.
+pub fn default_parameter_guess(lower: f64, upper: f64) -> f64 {
+    if lower.is_finite() && upper.is_finite() {
+        0.5 * (lower + upper)
+    } else {
+        0.0_f64.clamp(lower, upper)
+    }
 }
 
 fn lerp(a: &[f64], b: &[f64], w: f64) -> Vec<f64> {
@@ -62,6 +94,15 @@ impl<M: OcpModel> Transcription<'_, M> {
         let n = self.layout.intervals;
         let (nx, nu) = (self.layout.nx, self.layout.nu);
         let mut tf = self.final_time.guess();
+        let np = self.layout.np;
+        let pb = &self.bounds.parameter;
+        let parameters: Vec<f64> = if guess.parameters().is_empty() {
+            (0..np)
+                .map(|i| default_parameter_guess(pb.lower[i], pb.upper[i]))
+                .collect()
+        } else {
+            guess.parameters().to_vec()
+        };
         let check = |what: &str, v: &[f64], len: usize| -> Result<(), String> {
             if v.len() != len {
                 return Err(format!(
@@ -74,11 +115,18 @@ impl<M: OcpModel> Transcription<'_, M> {
             }
             Ok(())
         };
+        check("parameters", &parameters, np)?;
+        let parameters: Vec<f64> = parameters
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v.clamp(pb.lower[i], pb.upper[i]))
+            .collect();
         let (states, controls): (Vec<Vec<f64>>, Vec<Vec<f64>>) = match guess {
             InitialGuess::Linear {
                 initial,
                 final_state,
                 control,
+                ..
             } => {
                 check("initial", initial, nx)?;
                 check("final_state", final_state, nx)?;
@@ -91,7 +139,9 @@ impl<M: OcpModel> Transcription<'_, M> {
                     vec![control.clone(); n + 1],
                 )
             }
-            InitialGuess::Simulation { initial, control } => {
+            InitialGuess::Simulation {
+                initial, control, ..
+            } => {
                 check("initial", initial, nx)?;
                 check("control", control, nu)?;
                 let controls = vec![control.clone(); n + 1];
@@ -99,6 +149,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 let mut nodes = NodeValues {
                     states: vec![initial.clone(); n + 1],
                     controls: controls.clone(),
+                    parameters: vec![parameters.clone(); n + 1],
                     final_times: vec![tf; n + 1],
                 };
                 let method = self.options.integrator;
@@ -115,6 +166,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 times,
                 states,
                 controls,
+                ..
             } => {
                 if times.len() < 2 || states.len() != times.len() || controls.len() != times.len() {
                     return Err(format!(
@@ -171,6 +223,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                         .collect()
                 })
                 .collect(),
+            parameters: vec![parameters; n + 1],
             final_times: vec![tf; n + 1],
         })
     }

@@ -1,9 +1,11 @@
 //! Where each node's variables sit in the NLP vector.
 //!
-//! Node k (0..=N) owns one contiguous block `[s_k (nx), q_k (nu), T_k]`: its state, its
-//! control vector (absent at node N for piecewise-constant controls) and, for a free final
-//! time, its own copy of the final time, chained by `T_k - T_{k+1} = 0` (as acados does) so
-//! that every interval couples only neighbouring blocks and the Hessian stays block-diagonal.
+//! Node k (0..=N) owns one contiguous block `[s_k (nx), q_k (nu), p_k (np), T_k]`: its state,
+//! its control vector (absent at node N for piecewise-constant controls), its own copy of the
+//! static parameters and, for a free final time, its own copy of the final time. The copies
+//! (the *chained globals* `c_k = (p_k, T_k)`) are tied by the chain rows
+//! `c_k - c_{k+1} = 0` (as acados does for the time), so that every interval couples only
+//! neighbouring blocks and the Hessian stays block-diagonal.
 
 use crate::problem::ControlParameterization;
 use std::ops::Range;
@@ -14,6 +16,8 @@ pub(crate) struct Layout {
     pub intervals: usize,
     pub nx: usize,
     pub nu: usize,
+    /// Number of static parameters.
+    pub np: usize,
     pub controls: ControlParameterization,
     pub free_time: bool,
     pub npath: usize,
@@ -22,10 +26,12 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         intervals: usize,
         nx: usize,
         nu: usize,
+        np: usize,
         controls: ControlParameterization,
         free_time: bool,
         npath: usize,
@@ -35,6 +41,7 @@ impl Layout {
             intervals,
             nx,
             nu,
+            np,
             controls,
             free_time,
             npath,
@@ -44,7 +51,7 @@ impl Layout {
         let mut start = 0;
         for k in 0..=intervals {
             layout.block_start.push(start);
-            start += nx + layout.control_len(k) + usize::from(free_time);
+            start += nx + layout.control_len(k) + layout.chained_len();
         }
         layout.block_start.push(start);
         layout
@@ -56,6 +63,11 @@ impl Layout {
         } else {
             0
         }
+    }
+
+    /// Number of chained globals per node: the parameters, then the final time if free.
+    pub fn chained_len(&self) -> usize {
+        self.np + usize::from(self.free_time)
     }
 
     /// True when node k has its own control vector.
@@ -85,9 +97,20 @@ impl Layout {
         s..s + self.control_len(k)
     }
 
+    /// The static-parameter copy p_k of node k (empty without parameters).
+    pub fn parameter(&self, k: usize) -> Range<usize> {
+        let s = self.control(k).end;
+        s..s + self.np
+    }
+
     /// The final-time copy of node k (free final time only).
     pub fn time(&self, k: usize) -> Option<usize> {
         self.free_time.then(|| self.block_start[k + 1] - 1)
+    }
+
+    /// The chained globals of node k, in chain order: the parameter copy p_k, then T_k.
+    pub fn chained(&self, k: usize) -> Vec<usize> {
+        self.parameter(k).chain(self.time(k)).collect()
     }
 
     /// Node whose control vector is applied at node k (node N uses q_{N-1} when
@@ -100,8 +123,8 @@ impl Layout {
         }
     }
 
-    /// Variable indices of interval k's differentiated inputs (s_k, its controls, T), in the
-    /// order of the interval's sensitivity columns. `None` marks an input that is not a
+    /// Variable indices of interval k's differentiated inputs (s_k, its controls, p_k, T), in
+    /// the order of the interval's sensitivity columns. `None` marks an input that is not a
     /// variable (a fixed final time).
     pub fn interval_inputs(&self, k: usize) -> Vec<Option<usize>> {
         let mut v: Vec<Option<usize>> = self.state(k).map(Some).collect();
@@ -109,16 +132,18 @@ impl Layout {
         if self.controls == ControlParameterization::PiecewiseLinear {
             v.extend(self.control(k + 1).map(Some));
         }
+        v.extend(self.parameter(k).map(Some));
         v.push(self.time(k));
         v
     }
 
-    // Constraint rows: per interval nx continuity rows then (free time) one chain row;
-    // then npath rows per node; then the boundary rows.
+    // Constraint rows: per interval nx continuity rows then the chain rows (np parameter
+    // rows, then one time row for a free final time); then npath rows per node; then the
+    // boundary rows.
 
     /// Rows per interval.
     fn rows_per_interval(&self) -> usize {
-        self.nx + usize::from(self.free_time)
+        self.nx + self.chained_len()
     }
 
     /// Continuity rows of interval k.
@@ -127,10 +152,10 @@ impl Layout {
         s..s + self.nx
     }
 
-    /// The time-chain row of interval k.
-    pub fn chain_row(&self, k: usize) -> Option<usize> {
-        self.free_time
-            .then(|| k * self.rows_per_interval() + self.nx)
+    /// The chain rows of interval k, `chained(k)[i] - chained(k + 1)[i] = 0` for row i.
+    pub fn chain_rows(&self, k: usize) -> Range<usize> {
+        let s = k * self.rows_per_interval() + self.nx;
+        s..s + self.chained_len()
     }
 
     /// Nodes where path constraints are enforced: 0..N-1 for piecewise-constant controls

@@ -1,12 +1,14 @@
 //! Direct multiple shooting (Bock & Plitt 1984): an optimal control problem becomes an NLP
-//! over node states, controls and the final time, solved by `ascent-sqp`.
+//! over node states, controls, static parameters and the final time, solved by `ascent-sqp`.
 //!
 //! - The problem: [`OcpModel`] (dynamics, running and Mayer costs, path and boundary
-//!   constraints, generic over the scalar), [`OcpBounds`], [`FinalTime`], [`Scaling`].
+//!   constraints, generic over the scalar, with optional static parameters p),
+//!   [`OcpBounds`], [`FinalTime`], [`Scaling`].
 //! - The transcription ([`Transcription`]): N intervals on a uniform normalized grid, time
 //!   scaled by the final time, piecewise-constant or piecewise-linear controls, continuity
-//!   `Phi(s_k, q_k, T_k) - s_{k+1} = 0` with exact sensitivities from `ascent-ode`, one
-//!   variable block per node (`[s_k, q_k, T_k]`, the final time copied per node and chained),
+//!   `Phi(s_k, q_k, p_k, T_k) - s_{k+1} = 0` with exact sensitivities from `ascent-ode`, one
+//!   variable block per node (`[s_k, q_k, p_k, T_k]`, the static parameters and the final
+//!   time copied per node and chained by `p_k - p_{k+1} = 0`, `T_k - T_{k+1} = 0`),
 //!   the exact Lagrangian Hessian from second-order sensitivities, intervals in parallel.
 //! - [`solve`] runs it end to end and returns an [`OcpSolution`] with a dense re-integration.
 
@@ -22,7 +24,7 @@ mod solve;
 mod stagewise_convexification;
 mod transcription;
 
-pub use guess::{describe as describe_guess, InitialGuess};
+pub use guess::{default_parameter_guess, describe as describe_guess, InitialGuess};
 pub use model::OcpModel;
 pub use problem::{
     Bounds, ControlParameterization, FinalTime, OcpBounds, ProblemError, Scaling,

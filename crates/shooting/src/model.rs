@@ -5,35 +5,51 @@ use ascent_ode::{RhsError, Scalar};
 /// The functions of an optimal control problem on `t in [0, tf]`:
 ///
 /// ```text
-/// minimize  mayer(x(0), x(tf), tf) + integral_0^tf running_cost(t, x, u) dt
-/// subject to  dx/dt = dynamics(t, x, u),
-///             path_lower <= path(t, x, u) <= path_upper   (at the nodes),
-///             boundary_lower <= boundary(x(0), x(tf), tf) <= boundary_upper,
+/// minimize  mayer(x(0), x(tf), tf, p) + integral_0^tf running_cost(t, x, u, p) dt
+/// subject to  dx/dt = dynamics(t, x, u, p),
+///             path_lower <= path(t, x, u, p) <= path_upper   (at the nodes),
+///             boundary_lower <= boundary(x(0), x(tf), tf, p) <= boundary_upper,
 /// ```
 ///
-/// plus the bounds of [`OcpBounds`](crate::OcpBounds). Every function is generic over the
-/// scalar so the transcription gets exact first and second derivatives. Units are the
-/// model's own (for the vehicle problem ft, lb, s, rad).
+/// plus the bounds of [`OcpBounds`](crate::OcpBounds). `p` are the static (constant)
+/// parameters: [`parameter_dim`](OcpModel::parameter_dim) values, constant over the whole
+/// trajectory and chosen by the optimizer within `OcpBounds::parameter` (empty for models
+/// without parameters). Every function is generic over the scalar so the transcription gets
+/// exact first and second derivatives. Units are the model's own (for the vehicle problem
+/// ft, lb, s, rad): `t` and `tf` in time units, `x` in state units, `u` in control units, `p`
+/// in parameter units.
 pub trait OcpModel: Sync {
     /// Number of states `nx`.
     fn state_dim(&self) -> usize;
     /// Number of controls `nu`.
     fn control_dim(&self) -> usize;
-    /// Writes `dx/dt = f(t, x, u)` into `dxdt`.
-    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dxdt: &mut [D]) -> Result<(), RhsError>;
+    /// Number of static parameters `np` (default 0).
+    fn parameter_dim(&self) -> usize {
+        0
+    }
+    /// Writes `dx/dt = f(t, x, u, p)` (state units per time unit) into `dxdt`, at time `t`
+    /// (time units) with states `x`, controls `u` and static parameters `p` (model units).
+    fn dynamics<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        p: &[D],
+        dxdt: &mut [D],
+    ) -> Result<(), RhsError>;
 
     /// True when the objective has an integral term (integrated as an extra quadrature state).
     fn has_running_cost(&self) -> bool {
         false
     }
-    /// The integrand of the Lagrange term.
-    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D]) -> D {
-        let _ = (x, u);
+    /// The integrand `L(t, x, u, p)` of the Lagrange term (objective units per time unit).
+    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
+        let _ = (x, u, p);
         t * 0.0
     }
-    /// The Mayer term (default 0).
-    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D) -> D {
-        let _ = (x0, xf);
+    /// The Mayer term `phi(x(0), x(tf), tf, p)` (objective units; default 0).
+    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D]) -> D {
+        let _ = (x0, xf, p);
         tf * 0.0
     }
 
@@ -41,17 +57,17 @@ pub trait OcpModel: Sync {
     fn path_dim(&self) -> usize {
         0
     }
-    /// Path constraint values `c(t, x, u)`, enforced at every node.
-    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], out: &mut [D]) {
-        let _ = (t, x, u, out);
+    /// Path constraint values `c(t, x, u, p)` (their own units), enforced at every node.
+    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], out: &mut [D]) {
+        let _ = (t, x, u, p, out);
     }
 
     /// Number of general boundary constraints.
     fn boundary_dim(&self) -> usize {
         0
     }
-    /// Boundary constraint values `g(x(0), x(tf), tf)`.
-    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, out: &mut [D]) {
-        let _ = (x0, xf, tf, out);
+    /// Boundary constraint values `g(x(0), x(tf), tf, p)` (their own units).
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D], out: &mut [D]) {
+        let _ = (x0, xf, tf, p, out);
     }
 }

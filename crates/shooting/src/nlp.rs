@@ -1,7 +1,7 @@
 //! The [`Nlp`] implementation of the transcription (scaled units throughout).
 //!
 //! Scaling: NLP variable `v~ = v / s_v`; continuity rows are divided by the state scale,
-//! time-chain rows by the time scale, path and boundary rows by their scales, the objective
+//! chain rows by the scale of their parameter or the time scale, path and boundary rows by their scales, the objective
 //! by the objective scale. With SQP multipliers `lambda~` of the scaled rows, the physical
 //! weights of the interval maps are `lambda~_i / s_i`, and every Hessian entry is multiplied
 //! by the scales of its two variables.
@@ -95,8 +95,12 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             for (i, r) in l.continuity_rows(k).enumerate() {
                 c[r] = (end[i] - nodes.states[k + 1][i]) / self.constraint_scale[r];
             }
-            if let Some(r) = l.chain_row(k) {
-                c[r] = (nodes.final_times[k] - nodes.final_times[k + 1]) / self.constraint_scale[r];
+            let (here, next) = (
+                self.chained_values(nodes, k),
+                self.chained_values(nodes, k + 1),
+            );
+            for (i, r) in l.chain_rows(k).enumerate() {
+                c[r] = (here[i] - next[i]) / self.constraint_scale[r];
             }
         }
         for k in 0..l.path_nodes() {
@@ -148,7 +152,7 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 }
                 put(-sv[l.state(k + 1).start + i] / sr);
             }
-            if l.chain_row(k).is_some() {
+            for _ in l.chain_rows(k) {
                 put(1.0);
                 put(-1.0);
             }

@@ -141,6 +141,9 @@ pub struct OcpBounds {
     pub path: Bounds,
     /// Bounds of the boundary constraints.
     pub boundary: Bounds,
+    /// Bounds of the static parameters (parameter units; `Bounds::free(0)` without
+    /// parameters, equal bounds fix a parameter).
+    pub parameter: Bounds,
 }
 
 /// How controls vary over a shooting interval.
@@ -168,6 +171,9 @@ pub struct Scaling {
     pub path: Vec<f64>,
     /// One scale per boundary constraint.
     pub boundary: Vec<f64>,
+    /// One scale per static parameter (parameter units; empty without parameters); the
+    /// parameter chain rows are scaled alike.
+    pub parameter: Vec<f64>,
 }
 
 /// Options of the transcription.
@@ -222,9 +228,9 @@ impl fmt::Display for ProblemError {
 impl std::error::Error for ProblemError {}
 
 /// Checks sizes and consistency of bounds, final time, scaling and options against the
-/// model's dimensions `(nx, nu, npath, nboundary)`.
+/// model's dimensions `(nx, nu, np, npath, nboundary)`.
 pub(crate) fn validate(
-    (nx, nu, npath, nbound): (usize, usize, usize, usize),
+    (nx, nu, np, npath, nbound): (usize, usize, usize, usize, usize),
     bounds: &OcpBounds,
     final_time: &FinalTime,
     scaling: &Scaling,
@@ -236,6 +242,7 @@ pub(crate) fn validate(
     bounds.control.validate("bounds.control", nu)?;
     bounds.path.validate("bounds.path", npath)?;
     bounds.boundary.validate("bounds.boundary", nbound)?;
+    bounds.parameter.validate("bounds.parameter", np)?;
     for (name, b) in [
         (
             "initial_state",
@@ -300,6 +307,7 @@ pub(crate) fn validate(
     positive("scaling.objective", &[scaling.objective], 1)?;
     positive("scaling.path", &scaling.path, npath)?;
     positive("scaling.boundary", &scaling.boundary, nbound)?;
+    positive("scaling.parameter", &scaling.parameter, np)?;
     if options.intervals == 0 {
         return Err(ProblemError::new(
             "transcription.intervals",

@@ -1,17 +1,18 @@
-//! One shooting interval as an ODE in its normalized time, with the controls and the final
-//! time as parameters.
+//! One shooting interval as an ODE in its normalized time, with the controls, the static
+//! parameters and the final time as ODE parameters.
 //!
 //! Interval k covers normalized time `tau in [tau_k, tau_{k+1}]`, physical time `t = tau T`.
 //! With `sigma in [0, 1]` the fraction of the interval, `tau = tau_k + sigma dtau_k` and
 //!
 //! ```text
-//! dx/dsigma = T dtau_k f(t, x, u(sigma)),   u = q_k (piecewise constant) or
-//!                                            u = (1 - sigma) q_k + sigma q_{k+1} (linear),
-//! dl/dsigma = T dtau_k L(t, x, u)            (running cost as a quadrature state),
+//! dx/dsigma = T dtau_k f(t, x, u(sigma), p),   u = q_k (piecewise constant) or
+//!                                               u = (1 - sigma) q_k + sigma q_{k+1} (linear),
+//! dl/dsigma = T dtau_k L(t, x, u, p)            (running cost as a quadrature state),
 //! ```
 //!
-//! integrated over `sigma in [0, 1]`. The parameters are `p = (q_k, [q_{k+1}], T)`, so the
-//! derivative with respect to the final time is an ordinary parameter derivative.
+//! integrated over `sigma in [0, 1]`. The ODE parameters are `(q_k, [q_{k+1}], p_k, T)`, so
+//! the derivatives with respect to the static parameters and the final time are ordinary
+//! parameter derivatives.
 
 use crate::model::OcpModel;
 use ascent_ode::{OdeSystem, RhsError, Scalar};
@@ -40,17 +41,20 @@ impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
 
     fn parameter_dim(&self) -> usize {
         let nu = self.model.control_dim();
+        let np = self.model.parameter_dim();
         if self.piecewise_linear {
-            2 * nu + 1
+            2 * nu + np + 1
         } else {
-            nu + 1
+            nu + np + 1
         }
     }
 
     fn rhs<D: Scalar>(&self, sigma: D, x: &[D], p: &[D], dx: &mut [D]) -> Result<(), RhsError> {
         let nx = self.model.state_dim();
         let nu = self.model.control_dim();
+        let np = self.model.parameter_dim();
         let tf = p[p.len() - 1];
+        let params = &p[p.len() - 1 - np..p.len() - 1];
         let mut u = [D::zero(); MAX_CONTROLS];
         if self.piecewise_linear {
             for i in 0..nu {
@@ -61,12 +65,13 @@ impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
         }
         let t = tf * (sigma * self.tau_length + self.tau_start);
         let rate = tf * self.tau_length;
-        self.model.dynamics(t, &x[..nx], &u[..nu], &mut dx[..nx])?;
+        self.model
+            .dynamics(t, &x[..nx], &u[..nu], params, &mut dx[..nx])?;
         for d in dx[..nx].iter_mut() {
             *d *= rate;
         }
         if self.running() {
-            dx[nx] = self.model.running_cost(t, &x[..nx], &u[..nu]) * rate;
+            dx[nx] = self.model.running_cost(t, &x[..nx], &u[..nu], params) * rate;
         }
         Ok(())
     }

@@ -28,6 +28,9 @@ pub struct OcpSolution {
     pub objective: f64,
     /// Final time tf (time units).
     pub final_time: f64,
+    /// The optimal static parameters (parameter units; node N's copy, equal to every other
+    /// copy up to the chain rows' violation; empty without parameters).
+    pub parameters: Vec<f64>,
     /// SQP iterations.
     pub iterations: usize,
     /// Node times t_k = tau_k tf (N + 1).
@@ -39,6 +42,14 @@ pub struct OcpSolution {
     /// Continuity multipliers of each interval in physical units (costate estimates at
     /// t_{k+1}, up to the sign convention `L = f + lambda' (Phi - s_{k+1})`).
     pub costates: Vec<Vec<f64>>,
+    /// Multipliers of the parameter chain rows `p_k - p_{k+1} = 0` of each interval (N
+    /// vectors of np values, scaled like `costates`: the row multiplier over the parameter
+    /// scale). They are the parameters' costates: with the convention of `costates`, at a
+    /// solution with the parameters off their bounds the sensitivities of the rest of the
+    /// Lagrangian to the copies p_{k+1}..p_N sum to the multiplier of interval k (and those
+    /// to p_0..p_k to minus it); the last one balances the Mayer term's and the boundary
+    /// constraints' parameter gradient.
+    pub parameter_costates: Vec<Vec<f64>>,
     /// Largest continuity defect |Phi_k - s_{k+1}| divided by the state scale.
     pub max_continuity_defect: f64,
     /// Largest violation of a variable bound, path or boundary constraint (scaled units).
@@ -60,16 +71,21 @@ impl<M: OcpModel> Transcription<'_, M> {
         let objective = self.objective_value(&sqp.x).unwrap_or(f64::NAN);
         let l = &self.layout;
         let tf = nodes.final_times[l.intervals];
+        let physical_multiplier = |r: usize| {
+            sqp.constraint_multipliers
+                .get(r)
+                .copied()
+                .unwrap_or(f64::NAN)
+                / self.constraint_scale[r]
+        };
         let costates = (0..l.intervals)
+            .map(|k| l.continuity_rows(k).map(physical_multiplier).collect())
+            .collect();
+        let parameter_costates = (0..l.intervals)
             .map(|k| {
-                l.continuity_rows(k)
-                    .map(|r| {
-                        sqp.constraint_multipliers
-                            .get(r)
-                            .copied()
-                            .unwrap_or(f64::NAN)
-                            / self.constraint_scale[r]
-                    })
+                l.chain_rows(k)
+                    .take(l.np)
+                    .map(physical_multiplier)
                     .collect()
             })
             .collect();
@@ -98,11 +114,13 @@ impl<M: OcpModel> Transcription<'_, M> {
             message: sqp.message.clone(),
             objective,
             final_time: tf,
+            parameters: nodes.parameters[l.intervals].clone(),
             iterations: sqp.iterations,
             node_times: self.tau.iter().map(|t| t * tf).collect(),
             states: nodes.states.clone(),
             controls: nodes.controls.clone(),
             costates,
+            parameter_costates,
             max_continuity_defect: max_defect,
             max_constraint_violation: max_violation,
             dense,

@@ -25,6 +25,9 @@ pub struct NodeValues {
     /// Control applied at each node (N + 1 vectors; for piecewise-constant controls the
     /// last node repeats q_{N-1}).
     pub controls: Vec<Vec<f64>>,
+    /// Static-parameter copy of each node (N + 1 vectors of `np` values, all equal at a
+    /// feasible point; empty vectors without parameters).
+    pub parameters: Vec<Vec<f64>>,
     /// Final-time copy of each node (all equal at a feasible point).
     pub final_times: Vec<f64>,
 }
@@ -67,7 +70,7 @@ pub(crate) struct Cache {
     pub tensors: Option<Vec<SecondOrderTensor>>,
 }
 
-/// Mayer term and boundary constraints of `z = (x(0), x(tf), tf)`: output 0 is the Mayer
+/// Mayer term and boundary constraints of `z = (x(0), x(tf), p, tf)`: output 0 is the Mayer
 /// term, outputs 1.. the boundary constraints.
 pub(crate) struct Endpoint<'a, M>(pub &'a M);
 
@@ -77,14 +80,16 @@ impl<M: OcpModel> PointFunction for Endpoint<'_, M> {
     }
     fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
         let nx = self.0.state_dim();
+        let np = self.0.parameter_dim();
         let (x0, rest) = z.split_at(nx);
-        let (xf, tf) = rest.split_at(nx);
-        out[0] = self.0.mayer_cost(x0, xf, tf[0]);
-        self.0.boundary_constraints(x0, xf, tf[0], &mut out[1..]);
+        let (xf, rest) = rest.split_at(nx);
+        let (p, tf) = rest.split_at(np);
+        out[0] = self.0.mayer_cost(x0, xf, tf[0], p);
+        self.0.boundary_constraints(x0, xf, tf[0], p, &mut out[1..]);
     }
 }
 
-/// Path constraints at a node of normalized time `tau`: `z = (x, u, tf)`.
+/// Path constraints at a node of normalized time `tau`: `z = (x, u, p, tf)`.
 pub(crate) struct PathAtNode<'a, M> {
     pub model: &'a M,
     pub tau: f64,
@@ -97,9 +102,15 @@ impl<M: OcpModel> PointFunction for PathAtNode<'_, M> {
     fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
         let nx = self.model.state_dim();
         let nu = self.model.control_dim();
-        let tf = z[nx + nu];
-        self.model
-            .path_constraints(tf * self.tau, &z[..nx], &z[nx..nx + nu], out);
+        let np = self.model.parameter_dim();
+        let tf = z[nx + nu + np];
+        self.model.path_constraints(
+            tf * self.tau,
+            &z[..nx],
+            &z[nx..nx + nu],
+            &z[nx + nu..nx + nu + np],
+            out,
+        );
     }
 }
 
@@ -116,10 +127,14 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         scaling: Scaling,
         options: TranscriptionOptions,
     ) -> Result<Self, ProblemError> {
-        let (nx, nu) = (model.state_dim(), model.control_dim());
+        let (nx, nu, np) = (
+            model.state_dim(),
+            model.control_dim(),
+            model.parameter_dim(),
+        );
         let (npath, nboundary) = (model.path_dim(), model.boundary_dim());
         crate::problem::validate(
-            (nx, nu, npath, nboundary),
+            (nx, nu, np, npath, nboundary),
             &bounds,
             &final_time,
             &scaling,
@@ -136,6 +151,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             n,
             nx,
             nu,
+            np,
             options.controls,
             final_time.is_free(),
             npath,
@@ -170,10 +186,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// Probes the endpoint function's derivatives with respect to x(0) at two points; any
     /// nonzero or non-finite derivative keeps x(0) as an input.
     fn detect_initial_state_dependence(&self) -> bool {
-        let nx = self.layout.nx;
+        let (nx, np) = (self.layout.nx, self.layout.np);
         let endpoint = Endpoint(self.model);
         for probe in [0.0, 1.0] {
-            let mut z: Vec<f64> = (0..2 * nx)
+            let mut z: Vec<f64> = (0..2 * nx + np)
                 .map(|i| 1.0 + 0.1 * i as f64 + 0.37 * probe)
                 .collect();
             z.push(self.final_time.guess());
@@ -190,23 +206,23 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         false
     }
 
-    /// Variables of stage k of the stage-wise convexification: states `(s_k, T_k)` and
-    /// controls `q_k` (piecewise constant), or states `(s_k, q_k, T_k)` and controls `q_{k+1}`
-    /// (piecewise linear; none at the last node; stage 0: states `(s_0, T_0)`, controls
-    /// `(q_0, q_1)`).
+    /// Variables of stage k of the stage-wise convexification: states `(s_k, p_k, T_k)` and
+    /// controls `q_k` (piecewise constant), or states `(s_k, q_k, p_k, T_k)` and controls
+    /// `q_{k+1}` (piecewise linear; none at the last node; stage 0: states `(s_0, p_0, T_0)`,
+    /// controls `(q_0, q_1)`). The chained globals `(p_k, T_k)` are always stage states.
     fn stage_variables(&self, k: usize) -> (Vec<usize>, Vec<usize>) {
         let l = &self.layout;
         match l.controls {
             ControlParameterization::PiecewiseConstant => (
-                l.state(k).chain(l.time(k)).collect(),
+                l.state(k).chain(l.chained(k)).collect(),
                 l.control(k).collect(),
             ),
             ControlParameterization::PiecewiseLinear if k == 0 => (
-                l.state(0).chain(l.time(0)).collect(),
+                l.state(0).chain(l.chained(0)).collect(),
                 l.control(0).chain(l.control(1)).collect(),
             ),
             ControlParameterization::PiecewiseLinear => (
-                l.state(k).chain(l.control(k)).chain(l.time(k)).collect(),
+                l.state(k).chain(l.control(k)).chain(l.chained(k)).collect(),
                 if k < l.intervals {
                     l.control(k + 1).collect()
                 } else {
@@ -217,9 +233,15 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     }
 
     /// True when every Hessian pattern entry lies inside one stage of the stage-wise
-    /// convexification (no entry couples nodes other than through an interval): it applies.
+    /// convexification (no entry couples nodes other than through an interval) and the model
+    /// has controls. Without controls (e.g. a parameter estimation) the recursion would move
+    /// all curvature onto stage 0; per-block clipping took 5 SQP iterations on
+    /// problems/examples/parameter-estimation.json where the recursion took 12.
     pub fn stagewise_applicable(&self) -> bool {
         let l = &self.layout;
+        if l.nu == 0 {
+            return false;
+        }
         // the stages a variable belongs to: one, or two for a piecewise-linear node control
         let mut stages_of = vec![Vec::new(); l.variables()];
         for k in 0..=l.intervals {
@@ -243,9 +265,8 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let l = &self.layout;
         let (states, controls): (Vec<_>, Vec<_>) =
             (0..=l.intervals).map(|k| self.stage_variables(k)).unzip();
-        let chained = (0..=l.intervals)
-            .map(|k| l.time(k).into_iter().collect())
-            .collect();
+        // the parameter copies then T_k, in the same order at every stage
+        let chained = (0..=l.intervals).map(|k| l.chained(k)).collect();
         let rows = (0..l.intervals)
             .map(|k| l.continuity_rows(k).collect())
             .collect();
@@ -278,11 +299,33 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             for (i, v) in l.control(k).enumerate() {
                 s[v] = self.scaling.control[i];
             }
+            for (i, v) in l.parameter(k).enumerate() {
+                s[v] = self.scaling.parameter[i];
+            }
             if let Some(v) = l.time(k) {
                 s[v] = self.scaling.time;
             }
         }
         s
+    }
+
+    /// Scale of chained global i (a parameter's scale, or the time scale).
+    fn chained_scale(&self, i: usize) -> f64 {
+        if i < self.layout.np {
+            self.scaling.parameter[i]
+        } else {
+            self.scaling.time
+        }
+    }
+
+    /// Physical values of node k's chained globals (parameter copy, then the final-time copy
+    /// for a free final time), in the order of `Layout::chained`.
+    pub(crate) fn chained_values(&self, nodes: &NodeValues, k: usize) -> Vec<f64> {
+        let mut v = nodes.parameters[k].clone();
+        if self.layout.free_time {
+            v.push(nodes.final_times[k]);
+        }
+        v
     }
 
     fn build_constraint_scale(&self) -> Vec<f64> {
@@ -292,8 +335,8 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             for (i, r) in l.continuity_rows(k).enumerate() {
                 s[r] = self.scaling.state[i];
             }
-            if let Some(r) = l.chain_row(k) {
-                s[r] = self.scaling.time;
+            for (i, r) in l.chain_rows(k).enumerate() {
+                s[r] = self.chained_scale(i);
             }
         }
         for k in 0..l.path_nodes() {
@@ -307,17 +350,20 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         s
     }
 
-    /// Variables of the path constraints at node k: (x_k, u_k, tf) with `None` for a fixed tf.
+    /// Variables of the path constraints at node k: (x_k, u_k, p_k, tf) with `None` for a
+    /// fixed tf.
     pub(crate) fn path_inputs(&self, k: usize) -> Vec<Option<usize>> {
         let l = &self.layout;
         let mut v: Vec<Option<usize>> = l.state(k).map(Some).collect();
         v.extend(l.control(l.control_node(k)).map(Some));
+        v.extend(l.parameter(k).map(Some));
         v.push(l.time(k));
         v
     }
 
-    /// Variables of the endpoint function: (x_0, x_N, tf); x_0 is left out (None) when the
-    /// Mayer term and boundary constraints do not depend on it.
+    /// Variables of the endpoint function: (x_0, x_N, p_N, tf); x_0 is left out (None) when
+    /// the Mayer term and boundary constraints do not depend on it. The endpoint sees node
+    /// N's copies of the parameters and the final time, so it adds curvature to block N only.
     pub(crate) fn endpoint_inputs(&self) -> Vec<Option<usize>> {
         let l = &self.layout;
         let mut v: Vec<Option<usize>> = if self.endpoint_uses_initial_state {
@@ -326,6 +372,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             vec![None; l.nx]
         };
         v.extend(l.state(l.intervals).map(Some));
+        v.extend(l.parameter(l.intervals).map(Some));
         v.push(l.time(l.intervals));
         v
     }
@@ -341,9 +388,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 }
                 entry(r, l.state(k + 1).start + i);
             }
-            if let Some(r) = l.chain_row(k) {
-                entry(r, l.time(k).unwrap());
-                entry(r, l.time(k + 1).unwrap());
+            let (here, next) = (l.chained(k), l.chained(k + 1));
+            for (i, r) in l.chain_rows(k).enumerate() {
+                entry(r, here[i]);
+                entry(r, next[i]);
             }
         }
         for k in 0..l.path_nodes() {
@@ -421,6 +469,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 lo[v] = self.bounds.control.lower[i];
                 hi[v] = self.bounds.control.upper[i];
             }
+            for (i, v) in l.parameter(k).enumerate() {
+                lo[v] = self.bounds.parameter.lower[i];
+                hi[v] = self.bounds.parameter.upper[i];
+            }
             if let (Some(v), FinalTime::Free { lower, upper, .. }) = (l.time(k), self.final_time) {
                 lo[v] = lower;
                 hi[v] = upper;
@@ -464,18 +516,23 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let controls = (0..=l.intervals)
             .map(|k| l.control(l.control_node(k)).map(phys).collect())
             .collect();
+        let parameters = (0..=l.intervals)
+            .map(|k| l.parameter(k).map(phys).collect())
+            .collect();
         let final_times = (0..=l.intervals)
             .map(|k| l.time(k).map_or(self.final_time.guess(), phys))
             .collect();
         NodeValues {
             states,
             controls,
+            parameters,
             final_times,
         }
     }
 
     /// Scaled NLP vector of physical node values (controls of node N ignored when
-    /// piecewise constant; final time from `final_times[k]`).
+    /// piecewise constant; parameters from `parameters[k]`, final time from
+    /// `final_times[k]`).
     pub fn pack(&self, nodes: &NodeValues) -> Vec<f64> {
         let l = &self.layout;
         let mut x = vec![0.0; l.variables()];
@@ -485,6 +542,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             }
             for (i, v) in l.control(k).enumerate() {
                 x[v] = nodes.controls[k][i] / self.variable_scale[v];
+            }
+            for (i, v) in l.parameter(k).enumerate() {
+                x[v] = nodes.parameters[k][i] / self.variable_scale[v];
             }
             if let Some(v) = l.time(k) {
                 x[v] = nodes.final_times[k] / self.variable_scale[v];
@@ -502,7 +562,8 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
     }
 
-    /// Augmented initial state (x_k, 0 for the quadrature) and parameters (q, [q+], tf).
+    /// Augmented initial state (x_k, 0 for the quadrature) and ODE parameters
+    /// (q, [q+], p_k, tf).
     pub(crate) fn interval_point(&self, nodes: &NodeValues, k: usize) -> (Vec<f64>, Vec<f64>) {
         let mut x0 = nodes.states[k].clone();
         if self.model.has_running_cost() {
@@ -512,6 +573,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         if self.options.controls == ControlParameterization::PiecewiseLinear {
             p.extend_from_slice(&nodes.controls[k + 1]);
         }
+        p.extend_from_slice(&nodes.parameters[k]);
         p.push(nodes.final_times[k]);
         (x0, p)
     }
@@ -626,9 +688,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         self.second_order_with_jacobians = on;
     }
 
-    /// Which sensitivity columns of interval k are needed: the node state, the controls and a
-    /// free final time (not the quadrature's zero start value, a fixed final time or the
-    /// normalized interval length).
+    /// Which sensitivity columns of interval k are needed: the node state, the controls, the
+    /// static parameters and a free final time (not the quadrature's zero start value, a
+    /// fixed final time or the normalized interval length).
     pub(crate) fn interval_selection(&self, k: usize) -> Vec<bool> {
         let inputs = self.layout.interval_inputs(k);
         let quad = usize::from(self.model.has_running_cost());
@@ -655,6 +717,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let n = self.layout.intervals;
         let mut z = nodes.states[0].clone();
         z.extend_from_slice(&nodes.states[n]);
+        z.extend_from_slice(&nodes.parameters[n]);
         z.push(nodes.final_times[n]);
         z
     }
@@ -662,6 +725,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     pub(crate) fn path_point(&self, nodes: &NodeValues, k: usize) -> Vec<f64> {
         let mut z = nodes.states[k].clone();
         z.extend_from_slice(&nodes.controls[k]);
+        z.extend_from_slice(&nodes.parameters[k]);
         z.push(nodes.final_times[k]);
         z
     }

@@ -30,6 +30,7 @@ fn unit_scaling(nx: usize, nu: usize) -> Scaling {
         objective: 1.0,
         path: vec![],
         boundary: vec![],
+        parameter: vec![],
     }
 }
 
@@ -60,14 +61,21 @@ impl OcpModel for Brachistochrone {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (s, c) = u[0].sin_cos();
         dx[0] = x[2] * s;
         dx[1] = x[2] * c;
         dx[2] = c * G;
         Ok(())
     }
-    fn mayer_cost<D: Scalar>(&self, _x0: &[D], _xf: &[D], tf: D) -> D {
+    fn mayer_cost<D: Scalar>(&self, _x0: &[D], _xf: &[D], tf: D, _p: &[D]) -> D {
         tf
     }
 }
@@ -86,6 +94,7 @@ fn brachistochrone_minimum_time() {
             control: Bounds::new(&[0.0], &[PI]),
             path: Bounds::free(0),
             boundary: Bounds::free(0),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Free {
             lower: 0.01,
@@ -98,6 +107,7 @@ fn brachistochrone_minimum_time() {
         initial: vec![0.0, 0.0, 0.0],
         final_state: vec![1.0, 0.5, 5.0],
         control: vec![1.0],
+        parameters: vec![],
     };
     let sol = run("brachistochrone", &problem, &guess, &options(50));
     assert_eq!(sol.status, SqpStatus::Converged);
@@ -119,7 +129,14 @@ impl OcpModel for Goddard {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (h, v, m) = (x[0], x[1], x[2]);
         let drag = v * v * ((h - 1.0) * -500.0).exp() * 310.0;
         dx[0] = v;
@@ -127,7 +144,7 @@ impl OcpModel for Goddard {
         dx[2] = -u[0] / 0.5;
         Ok(())
     }
-    fn mayer_cost<D: Scalar>(&self, _x0: &[D], xf: &[D], _tf: D) -> D {
+    fn mayer_cost<D: Scalar>(&self, _x0: &[D], xf: &[D], _tf: D, _p: &[D]) -> D {
         -xf[0]
     }
 }
@@ -144,6 +161,7 @@ fn goddard_rocket_maximum_altitude() {
             control: Bounds::new(&[0.0], &[3.5]),
             path: Bounds::free(0),
             boundary: Bounds::free(0),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Free {
             lower: 0.05,
@@ -160,6 +178,7 @@ fn goddard_rocket_maximum_altitude() {
         initial: vec![1.0, 0.0, 1.0],
         final_state: vec![1.01, 0.0, 0.6],
         control: vec![1.75],
+        parameters: vec![],
     };
     // The optimum has a singular arc: the reduced Hessian is singular there, the stage
     // regularization stays active and convergence is linear at the end; accept the
@@ -186,7 +205,14 @@ impl OcpModel for BrysonDenham {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         dx[0] = x[1];
         dx[1] = u[0];
         Ok(())
@@ -194,7 +220,7 @@ impl OcpModel for BrysonDenham {
     fn has_running_cost(&self) -> bool {
         true
     }
-    fn running_cost<D: Scalar>(&self, _t: D, _x: &[D], u: &[D]) -> D {
+    fn running_cost<D: Scalar>(&self, _t: D, _x: &[D], u: &[D], _p: &[D]) -> D {
         u[0] * u[0] * 0.5
     }
 }
@@ -211,6 +237,7 @@ fn bryson_denham_state_constraint() {
             control: Bounds::free(1),
             path: Bounds::free(0),
             boundary: Bounds::free(0),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Fixed(1.0),
         scaling: unit_scaling(2, 1),
@@ -219,6 +246,7 @@ fn bryson_denham_state_constraint() {
         initial: vec![0.0, 1.0],
         final_state: vec![0.0, -1.0],
         control: vec![0.0],
+        parameters: vec![],
     };
     let mut o = options(50);
     o.transcription.controls = ControlParameterization::PiecewiseLinear;
@@ -239,7 +267,14 @@ impl OcpModel for OrbitRaising {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         let (r, vr, vt) = (x[0], x[1], x[2]);
         let m = -t * MASS_RATE + 1.0;
         let (s, c) = u[0].sin_cos();
@@ -249,13 +284,20 @@ impl OcpModel for OrbitRaising {
         dx[3] = t * 0.0 + 1.0;
         Ok(())
     }
-    fn mayer_cost<D: Scalar>(&self, _x0: &[D], xf: &[D], _tf: D) -> D {
+    fn mayer_cost<D: Scalar>(&self, _x0: &[D], xf: &[D], _tf: D, _p: &[D]) -> D {
         -xf[0]
     }
     fn boundary_dim(&self) -> usize {
         1
     }
-    fn boundary_constraints<D: Scalar>(&self, _x0: &[D], xf: &[D], _tf: D, out: &mut [D]) {
+    fn boundary_constraints<D: Scalar>(
+        &self,
+        _x0: &[D],
+        xf: &[D],
+        _tf: D,
+        _p: &[D],
+        out: &mut [D],
+    ) {
         // circular final orbit: v_t = sqrt(mu / r)
         out[0] = xf[2] - xf[0].sqrt().recip();
     }
@@ -274,6 +316,7 @@ fn orbit_raising_maximum_radius() {
             control: Bounds::free(1),
             path: Bounds::free(0),
             boundary: Bounds::fixed(&[0.0]),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Fixed(3.32),
         scaling: Scaling {
@@ -285,6 +328,7 @@ fn orbit_raising_maximum_radius() {
         initial: vec![1.0, 0.0, 1.0, 0.0],
         final_state: vec![1.5, 0.0, 0.8, 3.32],
         control: vec![1.0],
+        parameters: vec![],
     };
     let sol = run("orbit-raising", &problem, &guess, &options(50));
     assert_eq!(sol.status, SqpStatus::Converged);
@@ -302,14 +346,21 @@ impl OcpModel for Hypersensitive {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        _t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         dx[0] = -x[0] * x[0] * x[0] + u[0];
         Ok(())
     }
     fn has_running_cost(&self) -> bool {
         true
     }
-    fn running_cost<D: Scalar>(&self, _t: D, x: &[D], u: &[D]) -> D {
+    fn running_cost<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D]) -> D {
         (x[0] * x[0] + u[0] * u[0]) * 0.5
     }
 }
@@ -325,6 +376,7 @@ fn hypersensitive_problem() {
             control: Bounds::free(1),
             path: Bounds::free(0),
             boundary: Bounds::free(0),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Fixed(50.0),
         scaling: unit_scaling(1, 1),
@@ -333,6 +385,7 @@ fn hypersensitive_problem() {
         initial: vec![1.5],
         final_state: vec![1.0],
         control: vec![0.0],
+        parameters: vec![],
     };
     let mut o = options(200);
     o.transcription.controls = ControlParameterization::PiecewiseLinear;

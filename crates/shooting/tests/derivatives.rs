@@ -1,6 +1,7 @@
 //! The transcription's gradient, Jacobian and Lagrangian Hessian against central differences
 //! of its own values, with every feature on: running cost, Mayer term, path and boundary
-//! constraints, free final time, time-dependent dynamics, both control parameterizations.
+//! constraints, free final time, static parameters (in every function, chained per node),
+//! time-dependent dynamics, both control parameterizations.
 
 use ascent_ode::{RhsError, Scalar};
 use ascent_shooting::{
@@ -11,6 +12,8 @@ use ascent_sqp::Nlp;
 
 struct Everything;
 
+/// Two static parameters, each used in the dynamics, the running cost, the Mayer term, the
+/// path and the boundary constraints (nonlinearly, and coupled with states, controls and t).
 impl OcpModel for Everything {
     fn state_dim(&self) -> usize {
         3
@@ -18,32 +21,42 @@ impl OcpModel for Everything {
     fn control_dim(&self) -> usize {
         2
     }
-    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
-        dx[0] = x[1] * u[0].cos() + t * 0.1;
-        dx[1] = -x[0] * x[2] + u[1] * u[0].sin();
-        dx[2] = (x[0] * 0.3).exp() * u[1] - x[2] * x[2];
+    fn parameter_dim(&self) -> usize {
+        2
+    }
+    fn dynamics<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
+        dx[0] = x[1] * u[0].cos() + t * 0.1 + p[0] * x[2];
+        dx[1] = -x[0] * x[2] + u[1] * u[0].sin() - (p[1] * x[1]).sin();
+        dx[2] = (x[0] * 0.3).exp() * u[1] - x[2] * x[2] + p[0] * p[1] * t;
         Ok(())
     }
     fn has_running_cost(&self) -> bool {
         true
     }
-    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D]) -> D {
-        u[1] * u[1] + x[0] * x[1] * 0.5 + t * x[2] * 0.1
+    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
+        u[1] * u[1] + x[0] * x[1] * 0.5 + t * x[2] * 0.1 + p[0] * p[0] * u[0] + p[1] * x[0]
     }
-    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D) -> D {
-        xf[0] * xf[0] - x0[1] * xf[2] + tf * tf * 0.3
+    fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D]) -> D {
+        xf[0] * xf[0] - x0[1] * xf[2] + tf * tf * 0.3 + p[0] * xf[1] + p[1] * p[1] * tf
     }
     fn path_dim(&self) -> usize {
         1
     }
-    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], out: &mut [D]) {
-        out[0] = x[0] * u[1] + (x[1] * t).sin();
+    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], out: &mut [D]) {
+        out[0] = x[0] * u[1] + (x[1] * t).sin() + p[0] * p[1] * u[0] + p[1] * t;
     }
     fn boundary_dim(&self) -> usize {
         1
     }
-    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, out: &mut [D]) {
-        out[0] = xf[1] * xf[2] - x0[0] * tf;
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D], out: &mut [D]) {
+        out[0] = xf[1] * xf[2] - x0[0] * tf + (p[0] * xf[0]).exp() * p[1];
     }
 }
 
@@ -58,6 +71,7 @@ fn transcription(controls: ControlParameterization) -> Transcription<'static, Ev
             control: Bounds::free(2),
             path: Bounds::new(&[-inf], &[1.0]),
             boundary: Bounds::fixed(&[0.0]),
+            parameter: Bounds::new(&[-5.0, -inf], &[5.0, inf]),
         },
         FinalTime::Free {
             lower: 0.1,
@@ -71,6 +85,7 @@ fn transcription(controls: ControlParameterization) -> Transcription<'static, Ev
             objective: 4.0,
             path: vec![2.0],
             boundary: vec![0.5],
+            parameter: vec![0.7, 1.5],
         },
         TranscriptionOptions {
             intervals: 4,
@@ -93,10 +108,6 @@ fn check(controls: ControlParameterization) {
     let n = st.variables;
     let m = st.constraints();
     let mut x = point(n);
-    for k in 0..=4 {
-        // keep the final-time copies near 1.5 / scale
-        let _ = k;
-    }
     for (j, v) in x.iter_mut().enumerate() {
         if st.variable_lower[j] > 0.0 {
             *v = st.variable_lower[j] + 0.5;
@@ -109,6 +120,15 @@ fn check(controls: ControlParameterization) {
     let mut dense_jac = vec![vec![0.0; n]; m];
     for (k, &(r, c)) in st.jacobian_pattern.iter().enumerate() {
         dense_jac[r][c] += jac[k];
+    }
+    // Every node block ends with [p_k (2), T_k]: each parameter copy enters the objective
+    // or some constraint row with a nonzero derivative (the check below is not vacuous).
+    for block in &st.variable_blocks {
+        for v in block.end - 3..block.end - 1 {
+            let used = g[v] != 0.0
+                || (0..m).any(|r| dense_jac[r][v] != 0.0 && dense_jac[r][v].abs() != 1.0);
+            assert!(used, "parameter copy {v} has no derivative");
+        }
     }
     let h = 1e-6;
     for j in 0..n {

@@ -18,13 +18,20 @@ impl OcpModel for Model {
     fn control_dim(&self) -> usize {
         1
     }
-    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+    fn dynamics<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        _p: &[D],
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
         dx[0] = x[2] * u[0].cos() + t * 0.1;
         dx[1] = x[2] * u[0].sin();
         dx[2] = x[2] * -0.1 + 1.0;
         Ok(())
     }
-    fn mayer_cost<D: Scalar>(&self, _x0: &[D], _xf: &[D], tf: D) -> D {
+    fn mayer_cost<D: Scalar>(&self, _x0: &[D], _xf: &[D], tf: D, _p: &[D]) -> D {
         tf
     }
 }
@@ -39,6 +46,7 @@ fn problem() -> OptimalControlProblem<Model> {
             control: Bounds::new(&[-3.0], &[3.0]),
             path: Bounds::free(0),
             boundary: Bounds::free(0),
+            parameter: Bounds::free(0),
         },
         final_time: FinalTime::Free {
             lower: 0.1,
@@ -52,6 +60,7 @@ fn problem() -> OptimalControlProblem<Model> {
             objective: 1.0,
             path: vec![],
             boundary: vec![],
+            parameter: vec![],
         },
     }
 }
@@ -62,6 +71,7 @@ fn parallel_and_serial_solves_are_identical() {
         initial: vec![0.0, 0.0, 1.0],
         final_state: vec![3.0, 1.0, 2.0],
         control: vec![0.3],
+        parameters: vec![],
     };
     let mut results = Vec::new();
     for parallel in [false, true] {
@@ -102,6 +112,7 @@ fn simulated_guess_satisfies_continuity() {
         .guess_nodes(&InitialGuess::Simulation {
             initial: vec![0.0, 0.0, 1.0],
             control: vec![0.2],
+            parameters: vec![],
         })
         .unwrap();
     // x at the last node is the final-state bound (clipped), so check the first N-1 intervals.
@@ -121,6 +132,7 @@ fn bad_problem_data_names_the_field() {
         initial: vec![0.0; 3],
         final_state: vec![0.0; 3],
         control: vec![0.0],
+        parameters: vec![],
     };
     let err = solve(&p, &guess, &SolveOptions::default(), None).unwrap_err();
     assert_eq!(err.field, "bounds.control[0]");
@@ -140,6 +152,7 @@ fn bad_problem_data_names_the_field() {
         initial: vec![0.0; 2],
         final_state: vec![0.0; 3],
         control: vec![0.0],
+        parameters: vec![],
     };
     let err = solve(&problem(), &short, &SolveOptions::default(), None).unwrap_err();
     assert!(err.message.contains("guess.initial"), "{err}");

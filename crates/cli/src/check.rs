@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use ascent_problem::load_problem;
-use ascent_shooting::{describe_guess, FinalTime, OcpModel};
+use ascent_shooting::{describe_guess, FinalTime, OcpModel, Transcription};
 
 use crate::exit_code::{BAD_INPUT, SUCCESS};
 
@@ -30,6 +30,11 @@ pub fn run(path: &Path) -> u8 {
         "  controls:    {} ({})",
         m.control_dim(),
         names(&p.controls)
+    );
+    println!(
+        "  static parameters: {} ({})",
+        m.parameter_dim(),
+        names(&p.parameters)
     );
     println!("  definitions: {}", p.definitions.len());
     println!("  tables:      {} 1-D, {} 2-D", p.tables.0, p.tables.1);
@@ -59,22 +64,27 @@ pub fn run(path: &Path) -> u8 {
         t.intervals, t.controls, t.integrator
     );
     println!("  guess:       {}", describe_guess(&p.guess));
-    let nx = m.state_dim();
-    let nu = m.control_dim();
-    let n = t.intervals;
-    let control_nodes = match t.controls {
-        ascent_shooting::ControlParameterization::PiecewiseConstant => n,
-        ascent_shooting::ControlParameterization::PiecewiseLinear => n + 1,
-    };
-    println!(
-        "  NLP (approx.): {} node states + {} control values{}",
-        (n + 1) * nx,
-        control_nodes * nu,
-        if p.problem.final_time.is_free() {
-            " + final time"
-        } else {
-            ""
-        }
+    let transcription = Transcription::new(
+        m,
+        p.problem.bounds.clone(),
+        p.problem.final_time,
+        p.problem.scaling.clone(),
+        t.clone(),
     );
+    match transcription {
+        Ok(tr) => {
+            let st = tr.structure();
+            println!(
+                "  NLP: {} variables (node states, controls, per-node copies of the static \
+                 parameters and a free final time), {} constraints",
+                st.variables,
+                st.constraints()
+            );
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return BAD_INPUT;
+        }
+    }
     SUCCESS
 }

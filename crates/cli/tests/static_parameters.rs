@@ -100,3 +100,22 @@ fn a_guess_outside_the_bounds_is_bad_input() {
         "{stderr}"
     );
 }
+
+/// `ascent check` counts the parameter copies: N = 20 intervals, one state, one
+/// piecewise-constant control and one parameter give 21 + 20 + 21 = 62 variables and
+/// 20 continuity + 20 chain rows = 40 constraints.
+#[test]
+fn check_counts_the_parameter_copies() {
+    let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(["check", example("static-parameter").to_str().unwrap()])
+        .output()
+        .expect("run the ascent binary");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("static parameters: 1 (p [m/s])"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("NLP: 62 variables"), "{stdout}");
+    assert!(stdout.contains(", 40 constraints"), "{stdout}");
+}

@@ -870,6 +870,13 @@ fn transcription_options(t: &TranscriptionSpec) -> Result<TranscriptionOptions, 
             ));
         }
     }
+    if t.path_at_substeps && t.integrator != IntegratorSpec::Rk4 {
+        return Err(InputError::new(
+            "transcription.path_at_substeps",
+            "= true needs the fixed-step integrator (its step ends are the sub-step points); \
+             use \"integrator\": \"rk4\" or set path_at_substeps to false",
+        ));
+    }
     let adaptive = AdaptiveOptions {
         rtol: t.rtol,
         atol: t.atol,
@@ -887,6 +894,7 @@ fn transcription_options(t: &TranscriptionSpec) -> Result<TranscriptionOptions, 
             IntegratorSpec::Dop853 => Method::Dop853(adaptive),
         },
         parallel: t.parallel,
+        path_at_substeps: t.path_at_substeps,
     })
 }
 

@@ -314,6 +314,9 @@ pub struct TranscriptionSpec {
     pub atol: f64,
     /// Integrate intervals in parallel (default true; results are identical).
     pub parallel: bool,
+    /// Also enforce the path constraints at the interior RK4 step ends of every interval
+    /// (default false; needs `integrator: rk4`).
+    pub path_at_substeps: bool,
 }
 
 impl Default for TranscriptionSpec {
@@ -326,6 +329,7 @@ impl Default for TranscriptionSpec {
             rtol: 1e-8,
             atol: 1e-10,
             parallel: true,
+            path_at_substeps: false,
         }
     }
 }

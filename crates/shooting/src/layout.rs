@@ -22,6 +22,9 @@ pub(crate) struct Layout {
     pub free_time: bool,
     pub npath: usize,
     pub nboundary: usize,
+    /// Interior sub-step points per interval where the path constraints are also enforced
+    /// (steps - 1 with `path_at_substeps`, else 0).
+    pub substeps: usize,
     block_start: Vec<usize>,
 }
 
@@ -36,6 +39,7 @@ impl Layout {
         free_time: bool,
         npath: usize,
         nboundary: usize,
+        substeps: usize,
     ) -> Self {
         let mut layout = Self {
             intervals,
@@ -46,6 +50,7 @@ impl Layout {
             free_time,
             npath,
             nboundary,
+            substeps,
             block_start: Vec::with_capacity(intervals + 2),
         };
         let mut start = 0;
@@ -138,8 +143,8 @@ impl Layout {
     }
 
     // Constraint rows: per interval nx continuity rows then the chain rows (np parameter
-    // rows, then one time row for a free final time); then npath rows per node; then the
-    // boundary rows.
+    // rows, then one time row for a free final time); then npath rows per node; then npath
+    // rows per interval and interior sub-step point; then the boundary rows.
 
     /// Rows per interval.
     fn rows_per_interval(&self) -> usize {
@@ -174,9 +179,20 @@ impl Layout {
         s..s + self.npath
     }
 
+    /// Path-constraint rows at interior sub-step point j (1..=substeps) of interval k.
+    pub fn substep_path_rows(&self, k: usize, j: usize) -> Range<usize> {
+        debug_assert!(j >= 1 && j <= self.substeps);
+        let s = self.intervals * self.rows_per_interval()
+            + self.path_nodes() * self.npath
+            + (k * self.substeps + j - 1) * self.npath;
+        s..s + self.npath
+    }
+
     /// Boundary-constraint rows.
     pub fn boundary_rows(&self) -> Range<usize> {
-        let s = self.intervals * self.rows_per_interval() + self.path_nodes() * self.npath;
+        let s = self.intervals * self.rows_per_interval()
+            + self.path_nodes() * self.npath
+            + self.intervals * self.substeps * self.npath;
         s..s + self.nboundary
     }
 

@@ -117,6 +117,19 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 c[r] = out[i] / self.constraint_scale[r];
             }
         }
+        for k in 0..l.intervals {
+            if l.substeps == 0 {
+                break;
+            }
+            let z = self.substep_point(nodes, k);
+            let mut out = vec![0.0; l.npath];
+            for j in 1..=l.substeps {
+                self.substep_function(k, j).eval(&z, &mut out);
+                for (i, r) in l.substep_path_rows(k, j).enumerate() {
+                    c[r] = out[i] / self.constraint_scale[r];
+                }
+            }
+        }
         if l.nboundary > 0 {
             let mut out = vec![0.0; 1 + l.nboundary];
             Endpoint(self.model).eval(&self.endpoint_point(nodes), &mut out);
@@ -135,6 +148,17 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         let l = &self.layout;
         let nodes = self.cache.nodes.as_ref().unwrap();
         let jacobians = self.cache.jacobians.as_ref().unwrap();
+        // per interval, the Jacobian of every interior sub-step point's path constraints
+        let substep_jacobians: Vec<Vec<DenseMatrix>> = if l.substeps > 0 {
+            self.map_intervals(|k| {
+                let z = self.substep_point(nodes, k);
+                Ok((1..=l.substeps)
+                    .map(|j| values_and_jacobian(&self.substep_function(k, j), &z).1)
+                    .collect())
+            })?
+        } else {
+            Vec::new()
+        };
         let sv = &self.variable_scale;
         let mut pos = 0;
         let mut put = |v: f64| {
@@ -171,6 +195,18 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 for (a, v) in inputs.iter().enumerate() {
                     if let Some(v) = v {
                         put(jac.get(i, a) * sv[*v] / self.constraint_scale[r]);
+                    }
+                }
+            }
+        }
+        for (k, jacs) in substep_jacobians.iter().enumerate() {
+            let inputs = l.interval_inputs(k);
+            for (jac, j) in jacs.iter().zip(1..) {
+                for (i, r) in l.substep_path_rows(k, j).enumerate() {
+                    for (a, v) in inputs.iter().enumerate() {
+                        if let Some(v) = v {
+                            put(jac.get(i, a) * sv[*v] / self.constraint_scale[r]);
+                        }
                     }
                 }
             }
@@ -252,6 +288,30 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 .collect();
             let h = weighted_hessian(&f, &self.path_point(nodes, k), &w);
             self.scatter_hessian(&self.path_inputs(k), |a, b| h.get(a, b), values);
+        }
+        if l.substeps > 0 {
+            // per interval, the Hessian of the multiplier-weighted sub-step path constraints
+            // over the interval's inputs (inside the interval's Hessian block)
+            let substep_hessians = self.map_intervals(|k| {
+                let z = self.substep_point(nodes, k);
+                let mut h = DenseMatrix::zeros(z.len(), z.len());
+                for j in 1..=l.substeps {
+                    let w: Vec<f64> = l
+                        .substep_path_rows(k, j)
+                        .map(|r| multipliers[r] / self.constraint_scale[r])
+                        .collect();
+                    let hj = weighted_hessian(&self.substep_function(k, j), &z, &w);
+                    for a in 0..z.len() {
+                        for b in 0..z.len() {
+                            h.set(a, b, h.get(a, b) + hj.get(a, b));
+                        }
+                    }
+                }
+                Ok(h)
+            })?;
+            for (k, h) in substep_hessians.iter().enumerate() {
+                self.scatter_hessian(&l.interval_inputs(k), |a, b| h.get(a, b), values);
+            }
         }
         let mut w = vec![sigma];
         w.extend(

@@ -187,6 +187,10 @@ pub struct TranscriptionOptions {
     pub integrator: Method,
     /// Integrate the intervals in parallel (rayon); results are identical to serial.
     pub parallel: bool,
+    /// Also enforce the path constraints at the interior step ends of each interval's
+    /// fixed-step integrator (sigma_j = j / steps, j = 1..steps-1), which catches violations
+    /// between nodes (default false). Needs a fixed-step integrator (`Method::Rk4`).
+    pub path_at_substeps: bool,
 }
 
 impl Default for TranscriptionOptions {
@@ -196,6 +200,7 @@ impl Default for TranscriptionOptions {
             controls: ControlParameterization::PiecewiseConstant,
             integrator: Method::Rk4 { steps: 4 },
             parallel: true,
+            path_at_substeps: false,
         }
     }
 }
@@ -312,6 +317,13 @@ pub(crate) fn validate(
         return Err(ProblemError::new(
             "transcription.intervals",
             "must be at least 1",
+        ));
+    }
+    if options.path_at_substeps && !matches!(options.integrator, Method::Rk4 { .. }) {
+        return Err(ProblemError::new(
+            "transcription.path_at_substeps",
+            "needs a fixed-step integrator (the sub-step points are its step ends); use \
+             Method::Rk4 { steps } (problem files: \"integrator\": \"rk4\") or set it to false",
         ));
     }
     Ok(())

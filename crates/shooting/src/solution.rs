@@ -52,7 +52,8 @@ pub struct OcpSolution {
     pub parameter_costates: Vec<Vec<f64>>,
     /// Largest continuity defect |Phi_k - s_{k+1}| divided by the state scale.
     pub max_continuity_defect: f64,
-    /// Largest violation of a variable bound, path or boundary constraint (scaled units).
+    /// Largest violation of a variable bound, path or boundary constraint (scaled units);
+    /// includes the path rows at the interior sub-step points with `path_at_substeps`.
     pub max_constraint_violation: f64,
     /// The optimal controls re-integrated with DOPRI5 at rtol = atol = 1e-10, each interval
     /// from its node state (so an unstable system does not amplify round-off over the horizon).

@@ -114,6 +114,56 @@ impl<M: OcpModel> PointFunction for PathAtNode<'_, M> {
     }
 }
 
+/// Path constraints at interior sub-step point `sigma_j = j / steps` of one interval: the
+/// input `z` is the interval's differentiated inputs `(s_k, q_k, [q_{k+1}], p_k, T)` (all of
+/// them, in the order of `Layout::interval_inputs`). Replays the interval's first j RK4 steps
+/// from s_k and evaluates `c(t, x, u, p)` at `sigma_j` with `t = T (tau_k + sigma_j dtau_k)`
+/// and the control there (interpolated for piecewise-linear controls).
+pub(crate) struct PathAtSubstep<'a, M> {
+    pub system: ShootingInterval<'a, M>,
+    /// The interval's first j steps (covering `[0, sigma_j]` of the interval).
+    pub steps: StepSequence,
+    /// The interval fraction sigma_j reached.
+    pub sigma: f64,
+}
+
+impl<M: OcpModel> PointFunction for PathAtSubstep<'_, M> {
+    fn outputs(&self) -> usize {
+        self.system.model.path_dim()
+    }
+    fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
+        let model = self.system.model;
+        let (nx, nu, np) = (
+            model.state_dim(),
+            model.control_dim(),
+            model.parameter_dim(),
+        );
+        let (s, p) = z.split_at(nx);
+        let mut x0 = s.to_vec();
+        if model.has_running_cost() {
+            x0.push(D::zero());
+        }
+        let Ok(x) = self.steps.propagate(&self.system, 0.0, D::one(), &x0, p) else {
+            // the value pass replayed these steps already; a failure here shows up as a
+            // non-finite constraint value
+            out.iter_mut().for_each(|o| *o = D::from(f64::NAN));
+            return;
+        };
+        let mut u = [D::zero(); MAX_CONTROLS];
+        if self.system.piecewise_linear {
+            for i in 0..nu {
+                u[i] = p[i] + (p[nu + i] - p[i]) * self.sigma;
+            }
+        } else {
+            u[..nu].copy_from_slice(&p[..nu]);
+        }
+        let tf = p[p.len() - 1];
+        let params = &p[p.len() - 1 - np..p.len() - 1];
+        let t = tf * (self.system.tau_start + self.sigma * self.system.tau_length);
+        model.path_constraints(t, &x[..nx], &u[..nu], params, out);
+    }
+}
+
 pub(crate) fn eval_error(k: usize, e: IntegrationError) -> EvalError {
     EvalError::new(format!("shooting interval {k}: {e}"))
 }
@@ -147,6 +197,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             ));
         }
         let n = options.intervals;
+        let substeps = match options.integrator {
+            Method::Rk4 { steps } if options.path_at_substeps && npath > 0 => steps.max(1) - 1,
+            _ => 0,
+        };
         let layout = Layout::new(
             n,
             nx,
@@ -156,6 +210,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             final_time.is_free(),
             npath,
             nboundary,
+            substeps,
         );
         let tau = (0..=n).map(|k| k as f64 / n as f64).collect();
         let mut t = Self {
@@ -344,6 +399,13 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 s[r] = self.scaling.path[i];
             }
         }
+        for k in 0..l.intervals {
+            for j in 1..=l.substeps {
+                for (i, r) in l.substep_path_rows(k, j).enumerate() {
+                    s[r] = self.scaling.path[i];
+                }
+            }
+        }
         for (i, r) in l.boundary_rows().enumerate() {
             s[r] = self.scaling.boundary[i];
         }
@@ -399,6 +461,16 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             for r in l.path_rows(k) {
                 for v in inputs.iter().flatten() {
                     entry(r, *v);
+                }
+            }
+        }
+        for k in 0..l.intervals {
+            let inputs = l.interval_inputs(k);
+            for j in 1..=l.substeps {
+                for r in l.substep_path_rows(k, j) {
+                    for v in inputs.iter().flatten() {
+                        entry(r, *v);
+                    }
                 }
             }
         }
@@ -484,11 +556,14 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
         let m = l.constraints();
         let (mut clo, mut chi) = (vec![0.0; m], vec![0.0; m]);
-        for k in 0..l.path_nodes() {
-            for (i, r) in l.path_rows(k).enumerate() {
-                clo[r] = self.bounds.path.lower[i] / self.constraint_scale[r];
-                chi[r] = self.bounds.path.upper[i] / self.constraint_scale[r];
-            }
+        let path_rows = (0..l.path_nodes()).flat_map(|k| l.path_rows(k)).chain(
+            (0..l.intervals)
+                .flat_map(|k| (1..=l.substeps).flat_map(move |j| l.substep_path_rows(k, j))),
+        );
+        for r in path_rows {
+            let i = (r - l.path_rows(0).start) % l.npath;
+            clo[r] = self.bounds.path.lower[i] / self.constraint_scale[r];
+            chi[r] = self.bounds.path.upper[i] / self.constraint_scale[r];
         }
         for (i, r) in l.boundary_rows().enumerate() {
             clo[r] = self.bounds.boundary.lower[i] / self.constraint_scale[r];
@@ -719,6 +794,27 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         z.extend_from_slice(&nodes.states[n]);
         z.extend_from_slice(&nodes.parameters[n]);
         z.push(nodes.final_times[n]);
+        z
+    }
+
+    /// The path constraints at interior sub-step point j (1..=substeps) of interval k.
+    pub(crate) fn substep_function(&self, k: usize, j: usize) -> PathAtSubstep<'_, M> {
+        let steps = self.layout.substeps + 1;
+        let mut seq = StepSequence::uniform(self.options.integrator.tableau(), steps);
+        seq.fractions.truncate(j);
+        PathAtSubstep {
+            system: self.interval_system(k),
+            steps: seq,
+            sigma: j as f64 / steps as f64,
+        }
+    }
+
+    /// Values of interval k's differentiated inputs (`Layout::interval_inputs`, including a
+    /// fixed final time): `(s_k, q_k, [q_{k+1}], p_k, T_k)`.
+    pub(crate) fn substep_point(&self, nodes: &NodeValues, k: usize) -> Vec<f64> {
+        let (_, p) = self.interval_point(nodes, k);
+        let mut z = nodes.states[k].clone();
+        z.extend(p);
         z
     }
 

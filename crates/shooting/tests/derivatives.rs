@@ -60,7 +60,10 @@ impl OcpModel for Everything {
     }
 }
 
-fn transcription(controls: ControlParameterization) -> Transcription<'static, Everything> {
+fn transcription(
+    controls: ControlParameterization,
+    path_at_substeps: bool,
+) -> Transcription<'static, Everything> {
     let inf = f64::INFINITY;
     Transcription::new(
         &Everything,
@@ -90,6 +93,7 @@ fn transcription(controls: ControlParameterization) -> Transcription<'static, Ev
         TranscriptionOptions {
             intervals: 4,
             controls,
+            path_at_substeps,
             ..Default::default()
         },
     )
@@ -102,11 +106,20 @@ fn point(n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn check(controls: ControlParameterization) {
-    let mut t = transcription(controls);
+fn check(controls: ControlParameterization, path_at_substeps: bool) {
+    let mut t = transcription(controls, path_at_substeps);
     let st = t.structure();
     let n = st.variables;
     let m = st.constraints();
+    // rows: 4 intervals x (3 continuity + 3 chain), path nodes (4 or 5), 3 interior sub-step
+    // points per interval (RK4, 4 steps) when asked, 1 boundary row
+    let path_nodes = if controls == ControlParameterization::PiecewiseLinear {
+        5
+    } else {
+        4
+    };
+    let substep_rows = if path_at_substeps { 4 * 3 } else { 0 };
+    assert_eq!(m, 4 * 6 + path_nodes + substep_rows + 1);
     let mut x = point(n);
     for (j, v) in x.iter_mut().enumerate() {
         if st.variable_lower[j] > 0.0 {
@@ -200,10 +213,20 @@ fn check(controls: ControlParameterization) {
 
 #[test]
 fn piecewise_constant_derivatives_match_central_differences() {
-    check(ControlParameterization::PiecewiseConstant);
+    check(ControlParameterization::PiecewiseConstant, false);
 }
 
 #[test]
 fn piecewise_linear_derivatives_match_central_differences() {
-    check(ControlParameterization::PiecewiseLinear);
+    check(ControlParameterization::PiecewiseLinear, false);
+}
+
+#[test]
+fn substep_path_derivatives_match_central_differences_piecewise_constant() {
+    check(ControlParameterization::PiecewiseConstant, true);
+}
+
+#[test]
+fn substep_path_derivatives_match_central_differences_piecewise_linear() {
+    check(ControlParameterization::PiecewiseLinear, true);
 }

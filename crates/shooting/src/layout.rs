@@ -179,13 +179,14 @@ impl Layout {
         s..s + self.npath
     }
 
-    /// Path-constraint rows at interior sub-step point j (1..=substeps) of interval k.
-    pub fn substep_path_rows(&self, k: usize, j: usize) -> Range<usize> {
-        debug_assert!(j >= 1 && j <= self.substeps);
+    /// Path-constraint rows at the interior sub-step points of interval k: `npath` rows per
+    /// point, points j = 1..=substeps in order.
+    pub fn substep_rows(&self, k: usize) -> Range<usize> {
+        let per_interval = self.substeps * self.npath;
         let s = self.intervals * self.rows_per_interval()
             + self.path_nodes() * self.npath
-            + (k * self.substeps + j - 1) * self.npath;
-        s..s + self.npath
+            + k * per_interval;
+        s..s + per_interval
     }
 
     /// Boundary-constraint rows.

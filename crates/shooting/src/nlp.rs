@@ -11,7 +11,7 @@ use ascent_sqp::{EvalError, Nlp};
 
 use crate::model::OcpModel;
 use crate::point_function::{values_and_jacobian, weighted_hessian, PointFunction};
-use crate::transcription::{eval_error, Endpoint, PathAtNode, Transcription};
+use crate::transcription::{Endpoint, PathAtNode, Transcription};
 
 impl<M: OcpModel> Transcription<'_, M> {
     fn scatter_hessian(
@@ -121,13 +121,11 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             if l.substeps == 0 {
                 break;
             }
-            let z = self.substep_point(nodes, k);
-            let mut out = vec![0.0; l.npath];
-            for j in 1..=l.substeps {
-                self.substep_function(k, j).eval(&z, &mut out);
-                for (i, r) in l.substep_path_rows(k, j).enumerate() {
-                    c[r] = out[i] / self.constraint_scale[r];
-                }
+            let mut out = vec![0.0; l.substep_rows(k).len()];
+            self.substep_function(k)
+                .eval(&self.substep_point(nodes, k), &mut out);
+            for (i, r) in l.substep_rows(k).enumerate() {
+                c[r] = out[i] / self.constraint_scale[r];
             }
         }
         if l.nboundary > 0 {
@@ -149,12 +147,10 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         let nodes = self.cache.nodes.as_ref().unwrap();
         let jacobians = self.cache.jacobians.as_ref().unwrap();
         // per interval, the Jacobian of every interior sub-step point's path constraints
-        let substep_jacobians: Vec<Vec<DenseMatrix>> = if l.substeps > 0 {
+        let substep_jacobians: Vec<DenseMatrix> = if l.substeps > 0 {
             self.map_intervals(|k| {
                 let z = self.substep_point(nodes, k);
-                Ok((1..=l.substeps)
-                    .map(|j| values_and_jacobian(&self.substep_function(k, j), &z).1)
-                    .collect())
+                Ok(values_and_jacobian(&self.substep_function(k), &z).1)
             })?
         } else {
             Vec::new()
@@ -199,14 +195,12 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 }
             }
         }
-        for (k, jacs) in substep_jacobians.iter().enumerate() {
+        for (k, jac) in substep_jacobians.iter().enumerate() {
             let inputs = l.interval_inputs(k);
-            for (jac, j) in jacs.iter().zip(1..) {
-                for (i, r) in l.substep_path_rows(k, j).enumerate() {
-                    for (a, v) in inputs.iter().enumerate() {
-                        if let Some(v) = v {
-                            put(jac.get(i, a) * sv[*v] / self.constraint_scale[r]);
-                        }
+            for (i, r) in l.substep_rows(k).enumerate() {
+                for (a, v) in inputs.iter().enumerate() {
+                    if let Some(v) = v {
+                        put(jac.get(i, a) * sv[*v] / self.constraint_scale[r]);
                     }
                 }
             }
@@ -236,36 +230,21 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         values.iter_mut().for_each(|v| *v = 0.0);
         let l = &self.layout;
         let nodes = self.cache.nodes.as_ref().unwrap();
-        let ends = self.cache.ends.as_ref().unwrap();
         let sigma = objective_factor / self.scaling.objective;
-        let cached: Option<Vec<DenseMatrix>> = self.cache.tensors.as_ref().map(|tensors| {
-            tensors
-                .iter()
-                .enumerate()
-                .map(|(k, t)| t.weighted_hessian(&self.interval_weights(k, multipliers, sigma)))
-                .collect()
-        });
-        let hessians = match cached {
-            Some(h) => h,
-            None => self.map_intervals(|k| {
-                let system = self.interval_system(k);
-                let (x0, p) = self.interval_point(nodes, k);
-                let w = self.interval_weights(k, multipliers, sigma);
-                let s = ends[k]
-                    .0
-                    .second_order_selected(
-                        &system,
-                        0.0,
-                        1.0,
-                        &x0,
-                        &p,
-                        &w,
-                        &self.interval_selection(k),
-                    )
-                    .map_err(|e| eval_error(k, e))?;
-                Ok(s.weighted_hessian)
-            })?,
+        // the interval second derivatives: cached with the Jacobians, else computed now
+        let computed;
+        let tensors = match self.cache.tensors.as_ref() {
+            Some(t) => t,
+            None => {
+                computed = self.interval_tensors()?;
+                &computed
+            }
         };
+        let hessians: Vec<DenseMatrix> = tensors
+            .iter()
+            .enumerate()
+            .map(|(k, t)| t.weighted_hessian(&self.interval_weights(k, multipliers, sigma)))
+            .collect();
         for (k, h) in hessians.iter().enumerate() {
             let inputs = l.interval_inputs(k);
             self.scatter_hessian(
@@ -293,21 +272,12 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             // per interval, the Hessian of the multiplier-weighted sub-step path constraints
             // over the interval's inputs (inside the interval's Hessian block)
             let substep_hessians = self.map_intervals(|k| {
+                let w: Vec<f64> = l
+                    .substep_rows(k)
+                    .map(|r| multipliers[r] / self.constraint_scale[r])
+                    .collect();
                 let z = self.substep_point(nodes, k);
-                let mut h = DenseMatrix::zeros(z.len(), z.len());
-                for j in 1..=l.substeps {
-                    let w: Vec<f64> = l
-                        .substep_path_rows(k, j)
-                        .map(|r| multipliers[r] / self.constraint_scale[r])
-                        .collect();
-                    let hj = weighted_hessian(&self.substep_function(k, j), &z, &w);
-                    for a in 0..z.len() {
-                        for b in 0..z.len() {
-                            h.set(a, b, h.get(a, b) + hj.get(a, b));
-                        }
-                    }
-                }
-                Ok(h)
+                Ok(weighted_hessian(&self.substep_function(k), &z, &w))
             })?;
             for (k, h) in substep_hessians.iter().enumerate() {
                 self.scatter_hessian(&l.interval_inputs(k), |a, b| h.get(a, b), values);

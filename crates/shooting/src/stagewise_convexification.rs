@@ -248,16 +248,6 @@ impl StagewiseConvexification {
         let ns = self.stages[k].states.len();
         let total = hbar.nrows();
         let nu = total - ns;
-        if nu == 0 {
-            // no controls at this stage: all curvature goes on to the stage before
-            // (stage 0 keeps the PSD part of it, as below)
-            let stage = if k == 0 {
-                modify_eigenvalues(&hbar, 0.0, |l, f| l.max(f)).0
-            } else {
-                DMatrix::zeros(ns, ns)
-            };
-            return (stage, hbar);
-        }
         let r = hbar.view((ns, ns), (nu, nu)).into_owned();
         let r_eigen = SymmetricEigen::new(0.5 * (&r + r.transpose()));
         let r_min = if nu == 0 {

@@ -119,18 +119,18 @@ impl<M: OcpModel> PointFunction for PathAtNode<'_, M> {
 /// them, in the order of `Layout::interval_inputs`). Replays the interval's first j RK4 steps
 /// from s_k and evaluates `c(t, x, u, p)` at `sigma_j` with `t = T (tau_k + sigma_j dtau_k)`
 /// and the control there (interpolated for piecewise-linear controls).
-pub(crate) struct PathAtSubstep<'a, M> {
+pub(crate) struct PathAtSubsteps<'a, M> {
     pub system: ShootingInterval<'a, M>,
-    /// The interval's first j steps (covering `[0, sigma_j]` of the interval).
+    /// The interval's steps; the path constraints are evaluated at every step end but the last.
     pub steps: StepSequence,
-    /// The interval fraction sigma_j reached.
-    pub sigma: f64,
 }
 
-impl<M: OcpModel> PointFunction for PathAtSubstep<'_, M> {
+impl<M: OcpModel> PointFunction for PathAtSubsteps<'_, M> {
     fn outputs(&self) -> usize {
-        self.system.model.path_dim()
+        self.system.model.path_dim() * (self.steps.len() - 1)
     }
+    /// One replay of the interval's steps; output block j - 1 holds the path constraints at
+    /// the end of step j.
     fn eval<D: ascent_ode::Scalar>(&self, z: &[D], out: &mut [D]) {
         let model = self.system.model;
         let (nx, nu, np) = (
@@ -143,24 +143,34 @@ impl<M: OcpModel> PointFunction for PathAtSubstep<'_, M> {
         if model.has_running_cost() {
             x0.push(D::zero());
         }
-        let Ok(x) = self.steps.propagate(&self.system, 0.0, D::one(), &x0, p) else {
+        let npath = model.path_dim();
+        let interior = self.steps.len() - 1;
+        let tf = p[p.len() - 1];
+        let params = &p[p.len() - 1 - np..p.len() - 1];
+        let mut j = 0;
+        let replay =
+            self.steps
+                .propagate_with(&self.system, 0.0, D::one(), &mut x0, p, |sigma, x| {
+                    if j < interior {
+                        let mut u = [D::zero(); MAX_CONTROLS];
+                        if self.system.piecewise_linear {
+                            for i in 0..nu {
+                                u[i] = p[i] + (p[nu + i] - p[i]) * sigma;
+                            }
+                        } else {
+                            u[..nu].copy_from_slice(&p[..nu]);
+                        }
+                        let t = tf * (self.system.tau_start + sigma * self.system.tau_length);
+                        let block = &mut out[j * npath..(j + 1) * npath];
+                        model.path_constraints(t, &x[..nx], &u[..nu], params, block);
+                    }
+                    j += 1;
+                });
+        if replay.is_err() {
             // the value pass replayed these steps already; a failure here shows up as a
             // non-finite constraint value
             out.iter_mut().for_each(|o| *o = D::from(f64::NAN));
-            return;
-        };
-        let mut u = [D::zero(); MAX_CONTROLS];
-        if self.system.piecewise_linear {
-            for i in 0..nu {
-                u[i] = p[i] + (p[nu + i] - p[i]) * self.sigma;
-            }
-        } else {
-            u[..nu].copy_from_slice(&p[..nu]);
         }
-        let tf = p[p.len() - 1];
-        let params = &p[p.len() - 1 - np..p.len() - 1];
-        let t = tf * (self.system.tau_start + self.sigma * self.system.tau_length);
-        model.path_constraints(t, &x[..nx], &u[..nu], params, out);
     }
 }
 
@@ -400,10 +410,8 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             }
         }
         for k in 0..l.intervals {
-            for j in 1..=l.substeps {
-                for (i, r) in l.substep_path_rows(k, j).enumerate() {
-                    s[r] = self.scaling.path[i];
-                }
+            for (i, r) in l.substep_rows(k).enumerate() {
+                s[r] = self.scaling.path[i % l.npath];
             }
         }
         for (i, r) in l.boundary_rows().enumerate() {
@@ -466,11 +474,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
         for k in 0..l.intervals {
             let inputs = l.interval_inputs(k);
-            for j in 1..=l.substeps {
-                for r in l.substep_path_rows(k, j) {
-                    for v in inputs.iter().flatten() {
-                        entry(r, *v);
-                    }
+            for r in l.substep_rows(k) {
+                for v in inputs.iter().flatten() {
+                    entry(r, *v);
                 }
             }
         }
@@ -556,10 +562,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
         let m = l.constraints();
         let (mut clo, mut chi) = (vec![0.0; m], vec![0.0; m]);
-        let path_rows = (0..l.path_nodes()).flat_map(|k| l.path_rows(k)).chain(
-            (0..l.intervals)
-                .flat_map(|k| (1..=l.substeps).flat_map(move |j| l.substep_path_rows(k, j))),
-        );
+        let path_rows = (0..l.path_nodes())
+            .flat_map(|k| l.path_rows(k))
+            .chain((0..l.intervals).flat_map(|k| l.substep_rows(k)));
         for r in path_rows {
             let i = (r - l.path_rows(0).start) % l.npath;
             clo[r] = self.bounds.path.lower[i] / self.constraint_scale[r];
@@ -797,15 +802,12 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         z
     }
 
-    /// The path constraints at interior sub-step point j (1..=substeps) of interval k.
-    pub(crate) fn substep_function(&self, k: usize, j: usize) -> PathAtSubstep<'_, M> {
+    /// The path constraints at the interior sub-step points of interval k.
+    pub(crate) fn substep_function(&self, k: usize) -> PathAtSubsteps<'_, M> {
         let steps = self.layout.substeps + 1;
-        let mut seq = StepSequence::uniform(self.options.integrator.tableau(), steps);
-        seq.fractions.truncate(j);
-        PathAtSubstep {
+        PathAtSubsteps {
             system: self.interval_system(k),
-            steps: seq,
-            sigma: j as f64 / steps as f64,
+            steps: StepSequence::uniform(self.options.integrator.tableau(), steps),
         }
     }
 

@@ -9,7 +9,7 @@ use ascent_shooting::{
     Bounds, ControlParameterization, FinalTime, InitialGuess, OcpBounds, OptimalControlProblem,
     Scaling, SolveOptions, TranscriptionOptions,
 };
-use ascent_sqp::{HessianMode, SqpOptions};
+use ascent_sqp::{Globalization, HessianMode, SqpOptions};
 
 use crate::compile::{Compiler, Names, TableRef, RESERVED};
 use crate::error::{with_column, InputError};
@@ -921,6 +921,10 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
             HessianSpec::Exact => HessianMode::Exact,
             HessianSpec::Bfgs => HessianMode::Bfgs,
             HessianSpec::BlockBfgs => HessianMode::BlockBfgs,
+        },
+        globalization: match s.globalization {
+            GlobalizationSpec::Filter => Globalization::FilterLineSearch,
+            GlobalizationSpec::Merit => Globalization::MeritLineSearch,
         },
         primal_tolerance: s.tolerance,
         stationarity_tolerance: s.tolerance,

@@ -347,12 +347,25 @@ pub enum HessianSpec {
     BlockBfgs,
 }
 
+/// Step-length rule of the SQP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum GlobalizationSpec {
+    /// Filter line search (Waechter & Biegler), falling back to the merit search.
+    Filter,
+    /// l1 exact-penalty merit line search (default).
+    #[default]
+    Merit,
+}
+
 /// The `solver` section.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// Hessian mode (default exact).
     pub hessian: HessianSpec,
+    /// Step-length rule (default merit).
+    pub globalization: GlobalizationSpec,
     /// Iteration limit (default 200).
     pub max_iterations: usize,
     /// Tolerance on the constraint violation, stationarity and complementarity (default 1e-8).
@@ -374,6 +387,7 @@ impl Default for SolverSpec {
     fn default() -> Self {
         Self {
             hessian: HessianSpec::Exact,
+            globalization: GlobalizationSpec::Merit,
             max_iterations: 200,
             tolerance: 1e-8,
             acceptable_tolerance: 1e-6,

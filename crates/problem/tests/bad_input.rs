@@ -123,6 +123,12 @@ fn wrong_types() {
         "solver.hessian",
         &["unknown variant `newton`", "exact"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"globalization\": \"trust-region\"}, \"objective\": {",
+        "solver.globalization",
+        &["unknown variant `trust-region`", "filter", "merit"],
+    );
 }
 
 #[test]

@@ -225,10 +225,9 @@ impl OcpModel for BrysonDenham {
     }
 }
 
-#[test]
-fn bryson_denham_state_constraint() {
+fn bryson_denham_problem() -> OptimalControlProblem<BrysonDenham> {
     let inf = f64::INFINITY;
-    let problem = OptimalControlProblem {
+    OptimalControlProblem {
         model: BrysonDenham,
         bounds: OcpBounds {
             initial_state: Bounds::fixed(&[0.0, 1.0]),
@@ -241,17 +240,54 @@ fn bryson_denham_state_constraint() {
         },
         final_time: FinalTime::Fixed(1.0),
         scaling: unit_scaling(2, 1),
-    };
-    let guess = InitialGuess::Linear {
+    }
+}
+
+fn bryson_denham_guess() -> InitialGuess {
+    InitialGuess::Linear {
         initial: vec![0.0, 1.0],
         final_state: vec![0.0, -1.0],
         control: vec![0.0],
         parameters: vec![],
-    };
+    }
+}
+
+#[test]
+fn bryson_denham_state_constraint() {
     let mut o = options(50);
     o.transcription.controls = ControlParameterization::PiecewiseLinear;
-    let sol = run("bryson-denham", &problem, &guess, &o);
+    let sol = run(
+        "bryson-denham",
+        &bryson_denham_problem(),
+        &bryson_denham_guess(),
+        &o,
+    );
     assert_eq!(sol.status, SqpStatus::Converged);
+    assert!((sol.objective - 4.0).abs() < 2e-3, "J = {}", sol.objective);
+}
+
+/// At N = 80 the bound x <= 1/9 is active at many consecutive nodes and Clarabel stops with
+/// InsufficientProgress on the QP at its 1e-10 tolerances; the QP retried at the relaxed
+/// tolerance still reaches J = 4 (published; the status is AcceptableLevel, the QP
+/// multipliers being accurate to about 1e-6). Before the retry: QpFailed after 1 iteration.
+#[test]
+fn bryson_denham_degenerate_qps_at_80_intervals() {
+    let mut o = options(80);
+    o.transcription.controls = ControlParameterization::PiecewiseLinear;
+    let sol = run(
+        "bryson-denham-80",
+        &bryson_denham_problem(),
+        &bryson_denham_guess(),
+        &o,
+    );
+    assert!(
+        matches!(
+            sol.status,
+            SqpStatus::Converged | SqpStatus::AcceptableLevel
+        ),
+        "{:?}",
+        sol.status
+    );
     assert!((sol.objective - 4.0).abs() < 2e-3, "J = {}", sol.objective);
 }
 

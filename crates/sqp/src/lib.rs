@@ -6,9 +6,10 @@
 //! ```
 //!
 //! Each iteration solves a convex QP with Clarabel (sparse, pattern built once, values
-//! updated in place). Globalization: l1 exact-penalty merit function with an adaptive
-//! penalty, backtracking line search and a second-order correction; inconsistent QPs
-//! switch to an elastic QP. Hessian: the exact Lagrangian Hessian made convex by a
+//! updated in place). Globalization: an l1 exact-penalty merit function with an adaptive
+//! penalty (default), or a filter line search (Waechter & Biegler) that falls back to it,
+//! both with backtracking and a second-order correction; inconsistent QPs switch to an
+//! elastic QP. Hessian: the exact Lagrangian Hessian made convex by a
 //! client-supplied [`Convexification`] (default [`BlockEigenClipping`]), or damped BFGS
 //! (dense or block-diagonal). See `docs/sqp.md` for the method, options, statuses,
 //! log columns and the multiplier sign convention.
@@ -20,6 +21,7 @@
 mod bfgs;
 mod convexification;
 mod csc_layout;
+mod filter;
 mod kkt;
 mod log;
 mod merit;
@@ -32,7 +34,7 @@ mod solver;
 pub use convexification::{
     BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,
 };
-pub use options::{HessianMode, SqpOptions};
+pub use options::{Globalization, HessianMode, SqpOptions};
 pub use problem::{EvalError, InputError, Nlp, NlpStructure, INFINITE_BOUND};
 pub use result::{EvaluationCounts, IterationRecord, KktErrors, SqpResult, SqpStatus, SqpTimings};
 pub use solver::Sqp;

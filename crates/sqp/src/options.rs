@@ -15,6 +15,18 @@ pub enum HessianMode {
     BlockBfgs,
 }
 
+/// How a step length is chosen along the QP step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Globalization {
+    /// Backtracking on the l1 exact-penalty merit function f + mu * ||c violation||_1
+    /// (Armijo test, optional non-monotone memory).
+    MeritLineSearch,
+    /// Backtracking with the filter of Waechter & Biegler (IPOPT): a trial is accepted when it
+    /// sufficiently reduces the violation or the objective and no stored pair dominates it.
+    /// When the filter search gives up, the merit line search takes the step.
+    FilterLineSearch,
+}
+
 /// Options of the SQP solver. All tolerances are dimensionless unless stated; the
 /// constraint tolerance is in the units of the constraints.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +52,8 @@ pub struct SqpOptions {
     pub max_iterations: usize,
     /// Log verbosity: 0 silent, 1 one line per iteration, 2 also line-search and QP details (default 1).
     pub verbosity: u8,
+    /// Step-length rule (default [`Globalization::MeritLineSearch`]).
+    pub globalization: Globalization,
     /// Armijo sufficient-decrease constant for the merit function (default 1e-4).
     pub armijo: f64,
     /// Backtracking factor applied to the step length (default 0.5).
@@ -83,6 +97,7 @@ impl Default for SqpOptions {
             acceptable_iterations: 15,
             max_iterations: 200,
             verbosity: 1,
+            globalization: Globalization::MeritLineSearch,
             armijo: 1e-4,
             backtracking_factor: 0.5,
             min_step: 1e-10,

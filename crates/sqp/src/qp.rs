@@ -139,7 +139,15 @@ pub(crate) struct QpSubproblem {
     settings: DefaultSettings<f64>,
     plain: Option<DefaultSolver<f64>>,
     elastic: Option<DefaultSolver<f64>>,
+    /// Solvers with [`RELAXED_TOLERANCE`], used when the tight solve fails.
+    plain_relaxed: Option<DefaultSolver<f64>>,
+    elastic_relaxed: Option<DefaultSolver<f64>>,
 }
+
+/// Clarabel gap and feasibility tolerance of the retry after a failed QP solve (Clarabel
+/// stops with InsufficientProgress on degenerate QPs, e.g. state bounds active at many
+/// consecutive nodes, when asked for 1e-10). Its solution counts as reduced accuracy.
+const RELAXED_TOLERANCE: f64 = 1e-6;
 
 impl QpSubproblem {
     /// Builds the layouts for `structure` with the Hessian pattern `hessian_entries`
@@ -257,6 +265,8 @@ impl QpSubproblem {
             settings,
             plain: None,
             elastic: None,
+            plain_relaxed: None,
+            elastic_relaxed: None,
         }
     }
 
@@ -323,8 +333,25 @@ impl QpSubproblem {
         cones
     }
 
-    /// Solves the plain or elastic QP with the current values.
+    /// Solves the plain or elastic QP with the current values; when Clarabel fails at the
+    /// solver's tolerances, once more at [`RELAXED_TOLERANCE`] (the message then names both).
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
+        match self.solve_at(kind, false) {
+            QpOutcome::Failed(tight) => match self.solve_at(kind, true) {
+                QpOutcome::Failed(relaxed) => QpOutcome::Failed(format!(
+                    "{tight}; at the relaxed tolerance {RELAXED_TOLERANCE:.0e}: {relaxed}"
+                )),
+                QpOutcome::Solved(mut s) => {
+                    s.reduced_accuracy = true;
+                    QpOutcome::Solved(s)
+                }
+                other => other,
+            },
+            other => other,
+        }
+    }
+
+    fn solve_at(&mut self, kind: QpKind, relaxed: bool) -> QpOutcome {
         let n = self.n;
         let m = self.m;
         // the elastic QP is solved divided by rho (cost (1/2 d'Bd + g'd)/rho + sum(p + q)),
@@ -347,13 +374,27 @@ impl QpSubproblem {
             QpKind::Elastic(_) => &self.p_elastic_values,
         };
         let cones = self.cones(kind);
-        let (a, b, q, slot) = match kind {
-            QpKind::Plain => (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain),
-            QpKind::Elastic(_) => (
+        let (a, b, q, slot) = match (kind, relaxed) {
+            (QpKind::Plain, false) => {
+                (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain)
+            }
+            (QpKind::Plain, true) => (
+                &self.a_plain,
+                &self.b_plain,
+                &self.q_plain,
+                &mut self.plain_relaxed,
+            ),
+            (QpKind::Elastic(_), false) => (
                 &self.a_elastic,
                 &self.b_elastic,
                 &self.q_elastic,
                 &mut self.elastic,
+            ),
+            (QpKind::Elastic(_), true) => (
+                &self.a_elastic,
+                &self.b_elastic,
+                &self.q_elastic,
+                &mut self.elastic_relaxed,
             ),
         };
         let p_layout = match kind {
@@ -379,7 +420,13 @@ impl QpSubproblem {
                     p_layout.rowval,
                     p_values.clone(),
                 );
-                match DefaultSolver::new(&p, q, &a.csc(), b, &cones, self.settings.clone()) {
+                let mut settings = self.settings.clone();
+                if relaxed {
+                    settings.tol_gap_abs = settings.tol_gap_abs.max(RELAXED_TOLERANCE);
+                    settings.tol_gap_rel = settings.tol_gap_rel.max(RELAXED_TOLERANCE);
+                    settings.tol_feas = settings.tol_feas.max(RELAXED_TOLERANCE);
+                }
+                match DefaultSolver::new(&p, q, &a.csc(), b, &cones, settings) {
                     Ok(s) => *slot = Some(s),
                     Err(e) => return QpOutcome::Failed(format!("Clarabel set-up failed: {e}")),
                 }

@@ -10,10 +10,11 @@ use crate::bfgs::DampedBfgs;
 use crate::convexification::{
     BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,
 };
+use crate::filter::{Acceptance, Filter};
 use crate::kkt::kkt_errors;
 use crate::log::{format_record, LogSink, HEADER};
 use crate::merit::{merit, violation_l1};
-use crate::options::{HessianMode, SqpOptions};
+use crate::options::{Globalization, HessianMode, SqpOptions};
 use crate::problem::{InputError, Nlp, NlpStructure};
 use crate::qp::{QpKind, QpOutcome, QpSolution, QpSubproblem};
 use crate::result::{
@@ -588,6 +589,7 @@ impl<'a> Run<'a> {
             self.initial_multipliers(&point, &gradient, &jacobian, &mut lambda, &mut nu);
         }
         let mut penalty = self.opt.initial_penalty;
+        let mut filter = Filter::new(violation_l1(self.st, &point.constraints), self.opt.armijo);
         // (objective, l1 violation) of the last iterates, for the non-monotone reference
         let mut recent: std::collections::VecDeque<(f64, f64)> = std::collections::VecDeque::new();
         let mut elastic = false;
@@ -838,8 +840,30 @@ impl<'a> Run<'a> {
                     .iter()
                     .map(|&(f, v)| merit(f, penalty, v))
                     .fold(merit(point.objective, penalty, violation), f64::max);
-                let slope = (gd + penalty * (lin_violation - violation)).min(0.0);
                 let allow_shift = shift_retries < MAX_SHIFT_RETRIES;
+                if self.opt.globalization == Globalization::FilterLineSearch && !elastic {
+                    match self.filter_line_search(
+                        &point,
+                        &sol,
+                        &jacobian,
+                        &gradient,
+                        &mut filter,
+                        allow_shift,
+                    ) {
+                        Ok(step) => break Some((step, sol)),
+                        Err(LineSearchFailure::TooShort) => {
+                            shift = next_shift(shift, &base_hessian);
+                            shift_retries += 1;
+                            self.apply_shift(&base_hessian, shift);
+                            self.log.line(2, &format!("       filter step length below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"));
+                            continue;
+                        }
+                        Err(_) => self
+                            .log
+                            .line(2, "       filter line search failed: merit line search"),
+                    }
+                }
+                let slope = (gd + penalty * (lin_violation - violation)).min(0.0);
                 match self.line_search(
                     &point,
                     &sol,
@@ -851,19 +875,20 @@ impl<'a> Run<'a> {
                     elastic,
                     allow_shift,
                 ) {
-                    Ok(step) => break Some((step, sol)),
+                    Ok(step) => {
+                        if self.opt.globalization == Globalization::FilterLineSearch {
+                            // a step the filter refused: record the iterate, unblock the new one
+                            filter.augment(violation, point.objective);
+                            let theta = violation_l1(self.st, &step.point.constraints);
+                            filter.release(theta, step.point.objective);
+                        }
+                        break Some((step, sol));
+                    }
                     Err(LineSearchFailure::TooShort) => {
                         // the QP model is poor (tiny curvature): shift its diagonal and re-solve
-                        shift = if shift == 0.0 {
-                            SHIFT_INITIAL * base_scale(&base_hessian)
-                        } else {
-                            shift * SHIFT_GROWTH
-                        };
+                        shift = next_shift(shift, &base_hessian);
                         shift_retries += 1;
-                        self.qp.hessian_values.copy_from_slice(&base_hessian);
-                        for &p in &self.diagonal_positions {
-                            self.qp.hessian_values[p] += shift;
-                        }
+                        self.apply_shift(&base_hessian, shift);
                         self.log.line(2, &format!("       step length below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"));
                         continue;
                     }
@@ -963,6 +988,138 @@ impl<'a> Run<'a> {
         }
     }
 
+    /// Sets the QP Hessian to `base` plus `shift` on the diagonal.
+    fn apply_shift(&mut self, base: &[f64], shift: f64) {
+        self.qp.hessian_values.copy_from_slice(base);
+        for &p in &self.diagonal_positions {
+            self.qp.hessian_values[p] += shift;
+        }
+    }
+
+    /// The filter line search (module `filter`): backtracking from the full step, a
+    /// second-order correction when the full step is rejected and raises the violation.
+    /// Fails with `TooShort` below [`SHORT_STEP`] when `allow_shift` (the caller shifts the QP
+    /// Hessian and re-solves), else with `NoDecrease` below the filter's minimum step.
+    fn filter_line_search(
+        &mut self,
+        point: &Point,
+        sol: &QpSolution,
+        jacobian: &[f64],
+        gradient: &[f64],
+        filter: &mut Filter,
+        allow_shift: bool,
+    ) -> Result<AcceptedStep, LineSearchFailure> {
+        let t = Instant::now();
+        // the objective's directional derivative g'd
+        let slope: f64 = gradient.iter().zip(&sol.step).map(|(a, b)| a * b).sum();
+        let theta = violation_l1(self.st, &point.constraints);
+        let current = (theta, point.objective);
+        let alpha_min = filter.min_step(theta, slope).max(self.opt.min_step);
+        let mut alpha = 1.0f64;
+        let mut soc_qp_iterations = 0u32;
+        let mut result = Err(LineSearchFailure::NoDecrease);
+        while alpha >= alpha_min {
+            if allow_shift && alpha < SHORT_STEP {
+                result = Err(LineSearchFailure::TooShort);
+                break;
+            }
+            let xt = self.trial_point(&point.x, &sol.step, alpha);
+            let Ok(trial) = self.evaluate(&xt) else {
+                alpha *= self.opt.backtracking_factor;
+                continue;
+            };
+            let theta_t = violation_l1(self.st, &trial.constraints);
+            let verdict = filter.judge(current, slope, alpha, (theta_t, trial.objective));
+            if self.log.enabled(2) {
+                self.log.line(
+                    2,
+                    &format!(
+                        "       alpha {alpha:.3e}: theta {theta_t:.6e} phi {:.10e}: {verdict:?}",
+                        trial.objective
+                    ),
+                );
+            }
+            if verdict != Acceptance::Rejected {
+                result = Ok((trial, alpha, false, verdict));
+                break;
+            }
+            if alpha == 1.0
+                && theta_t >= theta
+                && self.opt.second_order_correction
+                && !trial.constraints.is_empty()
+            {
+                let (corrected, iterations) =
+                    self.second_order_point(point, sol, jacobian, gradient, &trial, QpKind::Plain);
+                soc_qp_iterations += iterations;
+                if let Some(corrected) = corrected {
+                    let theta_c = violation_l1(self.st, &corrected.constraints);
+                    let verdict = filter.judge(current, slope, 1.0, (theta_c, corrected.objective));
+                    self.log.line(
+                        2,
+                        &format!(
+                            "       second-order correction: theta {theta_c:.6e} phi {:.10e}: {verdict:?}",
+                            corrected.objective
+                        ),
+                    );
+                    if verdict != Acceptance::Rejected {
+                        result = Ok((corrected, 1.0, true, verdict));
+                        break;
+                    }
+                }
+            }
+            alpha *= self.opt.backtracking_factor;
+        }
+        self.timings.line_search += t.elapsed().as_secs_f64();
+        let (trial, alpha, corrected, verdict) = result?;
+        if verdict == Acceptance::ThetaType {
+            filter.augment(theta, point.objective);
+        }
+        Ok(AcceptedStep {
+            point: trial,
+            alpha,
+            second_order_correction: corrected,
+            qp_iterations: soc_qp_iterations,
+            kind: QpKind::Plain,
+        })
+    }
+
+    /// x + alpha d, clamped into the variable bounds.
+    fn trial_point(&self, x: &[f64], step: &[f64], alpha: f64) -> Vec<f64> {
+        let mut xt: Vec<f64> = x.iter().zip(step).map(|(x, d)| x + alpha * d).collect();
+        self.clamp(&mut xt);
+        xt
+    }
+
+    /// The second-order correction x + d_soc: the QP (`kind`) re-solved with the constraint
+    /// values c(x + d) - J d, evaluated; `None` when the QP or the evaluation fails. Also
+    /// returns the QP's iterations.
+    #[allow(clippy::too_many_arguments)]
+    fn second_order_point(
+        &mut self,
+        point: &Point,
+        sol: &QpSolution,
+        jacobian: &[f64],
+        gradient: &[f64],
+        trial: &Point,
+        kind: QpKind,
+    ) -> (Option<Point>, u32) {
+        let mut c0 = trial.constraints.clone();
+        for (k, &(i, j)) in self.st.jacobian_pattern.iter().enumerate() {
+            c0[i] -= jacobian[k] * sol.step[j];
+        }
+        let ts = Instant::now();
+        self.qp.set_linearization(self.st, gradient, &c0, &point.x);
+        self.timings.qp_setup += ts.elapsed().as_secs_f64();
+        let outcome = self.solve_qp(kind);
+        self.qp
+            .set_linearization(self.st, gradient, &point.constraints, &point.x);
+        let QpOutcome::Solved(s) = outcome else {
+            return (None, 0);
+        };
+        let xs = self.trial_point(&point.x, &s.step, 1.0);
+        (self.evaluate(&xs).ok(), s.iterations)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn line_search(
         &mut self,
@@ -990,13 +1147,7 @@ impl<'a> Run<'a> {
         let mut all_failed = true;
         let mut soc_qp_iterations = 0u32;
         let result = loop {
-            let mut xt: Vec<f64> = point
-                .x
-                .iter()
-                .zip(&sol.step)
-                .map(|(x, d)| x + alpha * d)
-                .collect();
-            self.clamp(&mut xt);
+            let xt = self.trial_point(&point.x, &sol.step, alpha);
             match self.evaluate(&xt) {
                 Ok(trial) => {
                     all_failed = false;
@@ -1029,41 +1180,27 @@ impl<'a> Run<'a> {
                         && !trial.constraints.is_empty()
                     {
                         tried_soc = true;
-                        // c0 = c(x + d) - J d
-                        let mut c0 = trial.constraints.clone();
-                        for (k, &(i, j)) in self.st.jacobian_pattern.iter().enumerate() {
-                            c0[i] -= jacobian[k] * sol.step[j];
-                        }
-                        let ts = Instant::now();
-                        self.qp.set_linearization(self.st, gradient, &c0, &point.x);
-                        self.timings.qp_setup += ts.elapsed().as_secs_f64();
-                        let outcome = self.solve_qp(kind);
-                        self.qp
-                            .set_linearization(self.st, gradient, &point.constraints, &point.x);
-                        if let QpOutcome::Solved(s) = outcome {
-                            soc_qp_iterations += s.iterations;
-                            let mut xs: Vec<f64> =
-                                point.x.iter().zip(&s.step).map(|(x, d)| x + d).collect();
-                            self.clamp(&mut xs);
-                            if let Ok(corrected) = self.evaluate(&xs) {
-                                let phis = merit(
-                                    corrected.objective,
-                                    penalty,
-                                    violation_l1(self.st, &corrected.constraints),
-                                );
-                                self.log.line(
-                                    2,
-                                    &format!("       second-order correction: merit {phis:.10e}"),
-                                );
-                                if phis <= phi0 + eta * slope + slack {
-                                    break Ok(AcceptedStep {
-                                        point: corrected,
-                                        alpha: 1.0,
-                                        second_order_correction: true,
-                                        qp_iterations: soc_qp_iterations,
-                                        kind,
-                                    });
-                                }
+                        let (corrected, iterations) =
+                            self.second_order_point(point, sol, jacobian, gradient, &trial, kind);
+                        soc_qp_iterations += iterations;
+                        if let Some(corrected) = corrected {
+                            let phis = merit(
+                                corrected.objective,
+                                penalty,
+                                violation_l1(self.st, &corrected.constraints),
+                            );
+                            self.log.line(
+                                2,
+                                &format!("       second-order correction: merit {phis:.10e}"),
+                            );
+                            if phis <= phi0 + eta * slope + slack {
+                                break Ok(AcceptedStep {
+                                    point: corrected,
+                                    alpha: 1.0,
+                                    second_order_correction: true,
+                                    qp_iterations: soc_qp_iterations,
+                                    kind,
+                                });
                             }
                         }
                     }
@@ -1119,6 +1256,16 @@ const SHIFT_INITIAL: f64 = 1e-4;
 const SHIFT_GROWTH: f64 = 100.0;
 /// Retries with a growing shift before the line search backtracks to `min_step`.
 const MAX_SHIFT_RETRIES: usize = 5;
+
+/// The next diagonal shift of a QP re-solve: [`SHIFT_INITIAL`] times the Hessian's scale
+/// first, then [`SHIFT_GROWTH`] times the previous one.
+fn next_shift(shift: f64, base_hessian: &[f64]) -> f64 {
+    if shift == 0.0 {
+        SHIFT_INITIAL * base_scale(base_hessian)
+    } else {
+        shift * SHIFT_GROWTH
+    }
+}
 
 fn base_scale(hessian_values: &[f64]) -> f64 {
     hessian_values.iter().fold(1.0f64, |a, v| a.max(v.abs()))

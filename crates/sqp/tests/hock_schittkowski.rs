@@ -4,7 +4,7 @@
 
 mod common;
 
-use ascent_sqp::{HessianMode, Sqp, SqpOptions, SqpResult, SqpStatus};
+use ascent_sqp::{Globalization, HessianMode, Sqp, SqpOptions, SqpResult, SqpStatus};
 use common::hs_problems::{hock_schittkowski_problems, HsProblem};
 use common::DenseAdNlp;
 
@@ -104,10 +104,22 @@ fn hock_schittkowski_exact_hessian() {
     assert!(results.len() >= 15);
 }
 
-/// The non-monotone line search (memory 4) reaches the same published optima.
+/// The filter line search (instead of the default l1 merit search) reaches the same
+/// published optima.
+#[test]
+fn hock_schittkowski_filter_line_search() {
+    let results = run_set_with(&SqpOptions {
+        globalization: Globalization::FilterLineSearch,
+        ..SqpOptions::default()
+    });
+    assert!(results.len() >= 15);
+}
+
+/// The non-monotone merit line search (memory 4) reaches the same published optima.
 #[test]
 fn hock_schittkowski_nonmonotone_line_search() {
     let results = run_set_with(&SqpOptions {
+        globalization: Globalization::MeritLineSearch,
         nonmonotone_memory: 4,
         ..SqpOptions::default()
     });

@@ -266,29 +266,26 @@ fn bryson_denham_state_constraint() {
     assert!((sol.objective - 4.0).abs() < 2e-3, "J = {}", sol.objective);
 }
 
-/// At N = 80 the bound x <= 1/9 is active at many consecutive nodes and Clarabel stops with
-/// InsufficientProgress on the QP at its 1e-10 tolerances; the QP retried at the relaxed
-/// tolerance still reaches J = 4 (published; the status is AcceptableLevel, the QP
-/// multipliers being accurate to about 1e-6). Before the retry: QpFailed after 1 iteration.
-#[test]
-fn bryson_denham_degenerate_qps_at_80_intervals() {
-    let mut o = options(80);
+/// Bryson-Denham with piecewise-linear controls at `intervals`: on the boundary arc the state
+/// sits within 3e-8 of the bound x <= 1/9 between the two junction nodes. With Clarabel
+/// tolerances 1e-10 the QP after the full step failed at N = 80 (InsufficientProgress:
+/// QpFailed after 1 iteration) and at N = 60 the QP multipliers were good to 1.7e-6 only
+/// (iteration limit). With the 1e-12 tolerances and the relaxed retries the SQP converges
+/// to J = 4 (published) in a few iterations.
+fn bryson_denham_converges_at(intervals: usize) {
+    let mut o = options(intervals);
     o.transcription.controls = ControlParameterization::PiecewiseLinear;
-    let sol = run(
-        "bryson-denham-80",
-        &bryson_denham_problem(),
-        &bryson_denham_guess(),
-        &o,
-    );
-    assert!(
-        matches!(
-            sol.status,
-            SqpStatus::Converged | SqpStatus::AcceptableLevel
-        ),
-        "{:?}",
-        sol.status
-    );
+    let name = format!("bryson-denham-{intervals}");
+    let sol = run(&name, &bryson_denham_problem(), &bryson_denham_guess(), &o);
+    assert_eq!(sol.status, SqpStatus::Converged);
+    assert!(sol.iterations <= 5, "{} iterations", sol.iterations);
     assert!((sol.objective - 4.0).abs() < 2e-3, "J = {}", sol.objective);
+}
+
+#[test]
+fn bryson_denham_converges_at_60_and_80_intervals() {
+    bryson_denham_converges_at(60);
+    bryson_denham_converges_at(80);
 }
 
 // ---------------------------------------------------------------- orbit raising

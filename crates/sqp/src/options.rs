@@ -74,11 +74,11 @@ pub struct SqpOptions {
     /// Largest penalty in elastic mode; at this value a step that cannot reduce the
     /// linearized violation declares the problem locally infeasible (default 1e8).
     pub elastic_penalty_max: f64,
-    /// Clarabel absolute duality-gap tolerance (default 1e-10).
+    /// Clarabel absolute duality-gap tolerance (default 1e-12).
     pub qp_tol_gap_abs: f64,
-    /// Clarabel relative duality-gap tolerance (default 1e-10).
+    /// Clarabel relative duality-gap tolerance (default 1e-12).
     pub qp_tol_gap_rel: f64,
-    /// Clarabel feasibility tolerance (default 1e-10).
+    /// Clarabel feasibility tolerance (default 1e-12).
     pub qp_tol_feas: f64,
     /// Clarabel iteration limit per QP (default 200).
     pub qp_max_iterations: u32,
@@ -106,9 +106,9 @@ impl Default for SqpOptions {
             initial_penalty: 1.0,
             elastic_penalty: 1e3,
             elastic_penalty_max: 1e8,
-            qp_tol_gap_abs: 1e-10,
-            qp_tol_gap_rel: 1e-10,
-            qp_tol_feas: 1e-10,
+            qp_tol_gap_abs: 1e-12,
+            qp_tol_gap_rel: 1e-12,
+            qp_tol_feas: 1e-12,
             qp_max_iterations: 200,
         }
     }

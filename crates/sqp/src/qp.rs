@@ -112,8 +112,10 @@ pub(crate) struct QpSolution {
     pub elastic_slack: f64,
     /// Clarabel iterations.
     pub iterations: u32,
-    /// True if Clarabel reported AlmostSolved.
+    /// True if Clarabel reported AlmostSolved or the solve needed a relaxed tolerance.
     pub reduced_accuracy: bool,
+    /// The relaxed Clarabel tolerance of the solve that succeeded, if the first one failed.
+    pub relaxed_tolerance: Option<f64>,
 }
 
 /// The QP subproblem: layouts, value buffers and the two Clarabel solvers.
@@ -139,15 +141,15 @@ pub(crate) struct QpSubproblem {
     settings: DefaultSettings<f64>,
     plain: Option<DefaultSolver<f64>>,
     elastic: Option<DefaultSolver<f64>>,
-    /// Solvers with [`RELAXED_TOLERANCE`], used when the tight solve fails.
-    plain_relaxed: Option<DefaultSolver<f64>>,
-    elastic_relaxed: Option<DefaultSolver<f64>>,
+    /// Solvers at each of [`RELAXED_TOLERANCES`], used in turn when a solve fails.
+    plain_relaxed: [Option<DefaultSolver<f64>>; RELAXED_TOLERANCES.len()],
+    elastic_relaxed: [Option<DefaultSolver<f64>>; RELAXED_TOLERANCES.len()],
 }
 
-/// Clarabel gap and feasibility tolerance of the retry after a failed QP solve (Clarabel
-/// stops with InsufficientProgress on degenerate QPs, e.g. state bounds active at many
-/// consecutive nodes, when asked for 1e-10). Its solution counts as reduced accuracy.
-const RELAXED_TOLERANCE: f64 = 1e-6;
+/// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
+/// stops with InsufficientProgress on degenerate QPs, e.g. a state bound active or nearly
+/// active at many consecutive nodes). Their solutions count as reduced accuracy.
+const RELAXED_TOLERANCES: [f64; 2] = [1e-9, 1e-6];
 
 impl QpSubproblem {
     /// Builds the layouts for `structure` with the Hessian pattern `hessian_entries`
@@ -265,8 +267,8 @@ impl QpSubproblem {
             settings,
             plain: None,
             elastic: None,
-            plain_relaxed: None,
-            elastic_relaxed: None,
+            plain_relaxed: [None, None],
+            elastic_relaxed: [None, None],
         }
     }
 
@@ -334,24 +336,31 @@ impl QpSubproblem {
     }
 
     /// Solves the plain or elastic QP with the current values; when Clarabel fails at the
-    /// solver's tolerances, once more at [`RELAXED_TOLERANCE`] (the message then names both).
+    /// solver's tolerances, again at each of [`RELAXED_TOLERANCES`] in turn (a failure
+    /// message names every attempt).
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
-        match self.solve_at(kind, false) {
-            QpOutcome::Failed(tight) => match self.solve_at(kind, true) {
-                QpOutcome::Failed(relaxed) => QpOutcome::Failed(format!(
-                    "{tight}; at the relaxed tolerance {RELAXED_TOLERANCE:.0e}: {relaxed}"
-                )),
+        let mut failures = match self.solve_at(kind, None) {
+            QpOutcome::Failed(e) => e,
+            other => return other,
+        };
+        for (level, tolerance) in RELAXED_TOLERANCES.iter().enumerate() {
+            match self.solve_at(kind, Some(level)) {
+                QpOutcome::Failed(e) => {
+                    failures.push_str(&format!("; at the relaxed tolerance {tolerance:.0e}: {e}"));
+                }
                 QpOutcome::Solved(mut s) => {
                     s.reduced_accuracy = true;
-                    QpOutcome::Solved(s)
+                    s.relaxed_tolerance = Some(*tolerance);
+                    return QpOutcome::Solved(s);
                 }
-                other => other,
-            },
-            other => other,
+                other => return other,
+            }
         }
+        QpOutcome::Failed(failures)
     }
 
-    fn solve_at(&mut self, kind: QpKind, relaxed: bool) -> QpOutcome {
+    /// One Clarabel solve at the solver's tolerances (`None`) or at a relaxed level.
+    fn solve_at(&mut self, kind: QpKind, relaxed: Option<usize>) -> QpOutcome {
         let n = self.n;
         let m = self.m;
         // the elastic QP is solved divided by rho (cost (1/2 d'Bd + g'd)/rho + sum(p + q)),
@@ -375,26 +384,24 @@ impl QpSubproblem {
         };
         let cones = self.cones(kind);
         let (a, b, q, slot) = match (kind, relaxed) {
-            (QpKind::Plain, false) => {
-                (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain)
-            }
-            (QpKind::Plain, true) => (
+            (QpKind::Plain, None) => (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain),
+            (QpKind::Plain, Some(l)) => (
                 &self.a_plain,
                 &self.b_plain,
                 &self.q_plain,
-                &mut self.plain_relaxed,
+                &mut self.plain_relaxed[l],
             ),
-            (QpKind::Elastic(_), false) => (
+            (QpKind::Elastic(_), None) => (
                 &self.a_elastic,
                 &self.b_elastic,
                 &self.q_elastic,
                 &mut self.elastic,
             ),
-            (QpKind::Elastic(_), true) => (
+            (QpKind::Elastic(_), Some(l)) => (
                 &self.a_elastic,
                 &self.b_elastic,
                 &self.q_elastic,
-                &mut self.elastic_relaxed,
+                &mut self.elastic_relaxed[l],
             ),
         };
         let p_layout = match kind {
@@ -421,10 +428,11 @@ impl QpSubproblem {
                     p_values.clone(),
                 );
                 let mut settings = self.settings.clone();
-                if relaxed {
-                    settings.tol_gap_abs = settings.tol_gap_abs.max(RELAXED_TOLERANCE);
-                    settings.tol_gap_rel = settings.tol_gap_rel.max(RELAXED_TOLERANCE);
-                    settings.tol_feas = settings.tol_feas.max(RELAXED_TOLERANCE);
+                if let Some(l) = relaxed {
+                    let t = RELAXED_TOLERANCES[l];
+                    settings.tol_gap_abs = settings.tol_gap_abs.max(t);
+                    settings.tol_gap_rel = settings.tol_gap_rel.max(t);
+                    settings.tol_feas = settings.tol_feas.max(t);
                 }
                 match DefaultSolver::new(&p, q, &a.csc(), b, &cones, settings) {
                     Ok(s) => *slot = Some(s),
@@ -487,6 +495,7 @@ impl QpSubproblem {
             elastic_slack,
             iterations: solver.solution.iterations,
             reduced_accuracy,
+            relaxed_tolerance: None,
         })
     }
 }

@@ -455,18 +455,21 @@ impl<'a> Run<'a> {
         let out = self.qp.solve(kind);
         self.timings.qp_solve += t.elapsed().as_secs_f64();
         if self.log.enabled(2) {
-            let text =
-                match &out {
-                    QpOutcome::Solved(s) => format!(
+            let text = match &out {
+                QpOutcome::Solved(s) => format!(
                     "       QP {kind:?}: {} in {} iterations, |d| = {:.3e}, elastic slack = {:.3e}",
-                    if s.reduced_accuracy { "almost solved" } else { "solved" },
+                    match s.relaxed_tolerance {
+                        Some(t) => format!("solved at the relaxed tolerance {t:.0e}"),
+                        None if s.reduced_accuracy => "almost solved".to_string(),
+                        None => "solved".to_string(),
+                    },
                     s.iterations,
                     s.step.iter().fold(0.0f64, |a, v| a.max(v.abs())),
                     s.elastic_slack
                 ),
-                    QpOutcome::Infeasible => format!("       QP {kind:?}: primal infeasible"),
-                    QpOutcome::Failed(e) => format!("       QP {kind:?}: failed: {e}"),
-                };
+                QpOutcome::Infeasible => format!("       QP {kind:?}: primal infeasible"),
+                QpOutcome::Failed(e) => format!("       QP {kind:?}: failed: {e}"),
+            };
             self.log.line(2, &text);
         }
         out

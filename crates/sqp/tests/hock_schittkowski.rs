@@ -126,6 +126,20 @@ fn hock_schittkowski_nonmonotone_line_search() {
     assert!(results.len() >= 15);
 }
 
+/// QP tolerances no interior-point method reaches (1e-30): every Clarabel solve stops early
+/// and is solved again at the relaxed tolerances (1e-9, then 1e-6); the published optima are
+/// still reached. Without the retries every solve ends with QpFailed.
+#[test]
+fn hock_schittkowski_with_relaxed_qp_retries() {
+    let results = run_set_with(&SqpOptions {
+        qp_tol_gap_abs: 1e-30,
+        qp_tol_gap_rel: 1e-30,
+        qp_tol_feas: 1e-30,
+        ..SqpOptions::default()
+    });
+    assert!(results.len() >= 15);
+}
+
 #[test]
 fn hock_schittkowski_bfgs() {
     let results = run_set(HessianMode::Bfgs);

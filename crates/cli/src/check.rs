@@ -4,6 +4,7 @@ use std::path::Path;
 
 use ascent_problem::load_problem;
 use ascent_shooting::{describe_guess, FinalTime, OcpModel, Transcription};
+use ascent_sqp::Globalization;
 
 use crate::exit_code::{BAD_INPUT, SUCCESS};
 
@@ -64,6 +65,19 @@ pub fn run(path: &Path) -> u8 {
         t.intervals, t.controls, t.integrator
     );
     println!("  guess:       {}", describe_guess(&p.guess));
+    let o = &p.options.sqp;
+    println!(
+        "  solver:      {:?} Hessian, {:?}{}, at most {} iterations, tolerance {:e}",
+        o.hessian_mode,
+        o.globalization,
+        if o.globalization == Globalization::MeritLineSearch && o.nonmonotone_memory > 1 {
+            format!(" (non-monotone, memory {})", o.nonmonotone_memory)
+        } else {
+            String::new()
+        },
+        o.max_iterations,
+        o.primal_tolerance
+    );
     let transcription = Transcription::new(
         m,
         p.problem.bounds.clone(),

@@ -165,4 +165,20 @@ fn check_prints_the_dimensions() {
     assert!(s.contains("controls:    1"), "{s}");
     assert!(s.contains("5 1-D, 1 2-D"), "{s}");
     assert!(s.contains("50 intervals"), "{s}");
+    assert!(
+        s.contains("solver:      Exact Hessian, MeritLineSearch, at most"),
+        "{s}"
+    );
+}
+
+#[test]
+fn check_names_the_line_search_of_the_file() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems/ssto-min-fuel.json");
+    let o = ascent(&["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        s.contains("FilterLineSearch, at most 500 iterations"),
+        "{s}"
+    );
 }

@@ -139,11 +139,9 @@ pub(crate) struct QpSubproblem {
     q_elastic: Vec<f64>,
     p_elastic_values: Vec<f64>,
     settings: DefaultSettings<f64>,
-    plain: Option<DefaultSolver<f64>>,
-    elastic: Option<DefaultSolver<f64>>,
-    /// Solvers at each of [`RELAXED_TOLERANCES`], used in turn when a solve fails.
-    plain_relaxed: [Option<DefaultSolver<f64>>; RELAXED_TOLERANCES.len()],
-    elastic_relaxed: [Option<DefaultSolver<f64>>; RELAXED_TOLERANCES.len()],
+    /// Clarabel solvers, set up on first use: `[plain, elastic][level]`, level 0 at the
+    /// solver's tolerances, level l > 0 at `RELAXED_TOLERANCES[l - 1]`.
+    solvers: [[Option<DefaultSolver<f64>>; 1 + RELAXED_TOLERANCES.len()]; 2],
 }
 
 /// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
@@ -265,10 +263,7 @@ impl QpSubproblem {
             q_elastic: vec![0.0; n + 2 * m],
             p_elastic_values,
             settings,
-            plain: None,
-            elastic: None,
-            plain_relaxed: [None, None],
-            elastic_relaxed: [None, None],
+            solvers: Default::default(),
         }
     }
 
@@ -339,12 +334,12 @@ impl QpSubproblem {
     /// solver's tolerances, again at each of [`RELAXED_TOLERANCES`] in turn (a failure
     /// message names every attempt).
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
-        let mut failures = match self.solve_at(kind, None) {
+        let mut failures = match self.solve_at(kind, 0) {
             QpOutcome::Failed(e) => e,
             other => return other,
         };
-        for (level, tolerance) in RELAXED_TOLERANCES.iter().enumerate() {
-            match self.solve_at(kind, Some(level)) {
+        for (l, tolerance) in RELAXED_TOLERANCES.iter().enumerate() {
+            match self.solve_at(kind, l + 1) {
                 QpOutcome::Failed(e) => {
                     failures.push_str(&format!("; at the relaxed tolerance {tolerance:.0e}: {e}"));
                 }
@@ -359,8 +354,9 @@ impl QpSubproblem {
         QpOutcome::Failed(failures)
     }
 
-    /// One Clarabel solve at the solver's tolerances (`None`) or at a relaxed level.
-    fn solve_at(&mut self, kind: QpKind, relaxed: Option<usize>) -> QpOutcome {
+    /// One Clarabel solve at tolerance `level` (0: the solver's, l > 0:
+    /// `RELAXED_TOLERANCES[l - 1]`).
+    fn solve_at(&mut self, kind: QpKind, level: usize) -> QpOutcome {
         let n = self.n;
         let m = self.m;
         // the elastic QP is solved divided by rho (cost (1/2 d'Bd + g'd)/rho + sum(p + q)),
@@ -383,30 +379,19 @@ impl QpSubproblem {
             QpKind::Elastic(_) => &self.p_elastic_values,
         };
         let cones = self.cones(kind);
-        let (a, b, q, slot) = match (kind, relaxed) {
-            (QpKind::Plain, None) => (&self.a_plain, &self.b_plain, &self.q_plain, &mut self.plain),
-            (QpKind::Plain, Some(l)) => (
+        let (a, b, q, slot) = match kind {
+            QpKind::Plain => (
                 &self.a_plain,
                 &self.b_plain,
                 &self.q_plain,
-                &mut self.plain_relaxed[l],
+                &mut self.solvers[0][level],
             ),
-            (QpKind::Elastic(_), None) => (
+            QpKind::Elastic(_) => (
                 &self.a_elastic,
                 &self.b_elastic,
                 &self.q_elastic,
-                &mut self.elastic,
+                &mut self.solvers[1][level],
             ),
-            (QpKind::Elastic(_), Some(l)) => (
-                &self.a_elastic,
-                &self.b_elastic,
-                &self.q_elastic,
-                &mut self.elastic_relaxed[l],
-            ),
-        };
-        let p_layout = match kind {
-            QpKind::Plain => self.hessian_layout.clone(),
-            QpKind::Elastic(_) => self.hessian_layout.with_empty_columns(2 * m),
         };
         match slot {
             Some(solver) => {
@@ -420,6 +405,10 @@ impl QpSubproblem {
                 }
             }
             None => {
+                let p_layout = match kind {
+                    QpKind::Plain => self.hessian_layout.clone(),
+                    QpKind::Elastic(_) => self.hessian_layout.with_empty_columns(2 * m),
+                };
                 let p = CscMatrix::new(
                     p_layout.rows,
                     p_layout.cols,
@@ -428,8 +417,8 @@ impl QpSubproblem {
                     p_values.clone(),
                 );
                 let mut settings = self.settings.clone();
-                if let Some(l) = relaxed {
-                    let t = RELAXED_TOLERANCES[l];
+                if level > 0 {
+                    let t = RELAXED_TOLERANCES[level - 1];
                     settings.tol_gap_abs = settings.tol_gap_abs.max(t);
                     settings.tol_gap_rel = settings.tol_gap_rel.max(t);
                     settings.tol_feas = settings.tol_feas.max(t);

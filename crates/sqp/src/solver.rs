@@ -855,10 +855,8 @@ impl<'a> Run<'a> {
                     ) {
                         Ok(step) => break Some((step, sol)),
                         Err(LineSearchFailure::TooShort) => {
-                            shift = next_shift(shift, &base_hessian);
+                            shift = self.raise_shift(&base_hessian, shift, "filter step length");
                             shift_retries += 1;
-                            self.apply_shift(&base_hessian, shift);
-                            self.log.line(2, &format!("       filter step length below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"));
                             continue;
                         }
                         Err(_) => self
@@ -889,10 +887,8 @@ impl<'a> Run<'a> {
                     }
                     Err(LineSearchFailure::TooShort) => {
                         // the QP model is poor (tiny curvature): shift its diagonal and re-solve
-                        shift = next_shift(shift, &base_hessian);
+                        shift = self.raise_shift(&base_hessian, shift, "step length");
                         shift_retries += 1;
-                        self.apply_shift(&base_hessian, shift);
-                        self.log.line(2, &format!("       step length below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"));
                         continue;
                     }
                     Err(LineSearchFailure::Evaluation(p, msg)) => {
@@ -991,12 +987,27 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Sets the QP Hessian to `base` plus `shift` on the diagonal.
-    fn apply_shift(&mut self, base: &[f64], shift: f64) {
+    /// Raises the diagonal shift of the QP Hessian `base` after a step of the line search
+    /// (`search`) fell below [`SHORT_STEP`]: [`SHIFT_INITIAL`] times the Hessian's scale first,
+    /// then [`SHIFT_GROWTH`] times the previous `shift`. Sets the QP Hessian to `base` plus the
+    /// new shift on the diagonal and returns the new shift.
+    fn raise_shift(&mut self, base: &[f64], shift: f64, search: &str) -> f64 {
+        let shift = if shift == 0.0 {
+            SHIFT_INITIAL * base_scale(base)
+        } else {
+            shift * SHIFT_GROWTH
+        };
         self.qp.hessian_values.copy_from_slice(base);
         for &p in &self.diagonal_positions {
             self.qp.hessian_values[p] += shift;
         }
+        self.log.line(
+            2,
+            &format!(
+                "       {search} below {SHORT_STEP:.0e}: diagonal shift {shift:.3e} and new QP"
+            ),
+        );
+        shift
     }
 
     /// The filter line search (module `filter`): backtracking from the full step, a
@@ -1259,16 +1270,6 @@ const SHIFT_INITIAL: f64 = 1e-4;
 const SHIFT_GROWTH: f64 = 100.0;
 /// Retries with a growing shift before the line search backtracks to `min_step`.
 const MAX_SHIFT_RETRIES: usize = 5;
-
-/// The next diagonal shift of a QP re-solve: [`SHIFT_INITIAL`] times the Hessian's scale
-/// first, then [`SHIFT_GROWTH`] times the previous one.
-fn next_shift(shift: f64, base_hessian: &[f64]) -> f64 {
-    if shift == 0.0 {
-        SHIFT_INITIAL * base_scale(base_hessian)
-    } else {
-        shift * SHIFT_GROWTH
-    }
-}
 
 fn base_scale(hessian_values: &[f64]) -> f64 {
     hessian_values.iter().fold(1.0f64, |a, v| a.max(v.abs()))

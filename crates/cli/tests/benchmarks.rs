@@ -169,6 +169,7 @@ fn check_prints_the_dimensions() {
         s.contains("solver:      Exact Hessian, MeritLineSearch, at most"),
         "{s}"
     );
+    assert!(s.contains("QP refinement off"), "{s}");
 }
 
 #[test]
@@ -181,4 +182,5 @@ fn check_names_the_line_search_of_the_file() {
         s.contains("FilterLineSearch, at most 500 iterations"),
         "{s}"
     );
+    assert!(s.contains("QP refinement on"), "{s}");
 }

@@ -934,6 +934,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         acceptable_complementarity_tolerance: s.acceptable_tolerance,
         acceptable_iterations: s.acceptable_iterations,
         nonmonotone_memory: s.nonmonotone_memory,
+        qp_iterative_refinement: s.qp_iterative_refinement,
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,
         ..Default::default()

@@ -377,6 +377,9 @@ pub struct SolverSpec {
     /// Non-monotone line search memory: steps are accepted against the largest merit of the
     /// last this many iterates (default 1, monotone).
     pub nonmonotone_memory: usize,
+    /// Clarabel's iterative refinement of the KKT solves in each QP (default true; false is
+    /// faster on small problems, docs/sqp.md).
+    pub qp_iterative_refinement: bool,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -393,6 +396,7 @@ impl Default for SolverSpec {
             acceptable_tolerance: 1e-6,
             acceptable_iterations: 15,
             nonmonotone_memory: 1,
+            qp_iterative_refinement: true,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

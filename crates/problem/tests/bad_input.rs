@@ -129,6 +129,12 @@ fn wrong_types() {
         "solver.globalization",
         &["unknown variant `trust-region`", "filter", "merit"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"qp_iterative_refinement\": \"no\"}, \"objective\": {",
+        "solver.qp_iterative_refinement",
+        &["invalid type", "boolean"],
+    );
 }
 
 #[test]

@@ -82,6 +82,12 @@ pub struct SqpOptions {
     pub qp_tol_feas: f64,
     /// Clarabel iteration limit per QP (default 200).
     pub qp_max_iterations: u32,
+    /// Clarabel's iterative refinement of every KKT solve in the first attempt at a QP
+    /// (default true). Off, the QPs of the small benchmark problems take 30-50% less time at
+    /// the same SQP iterations, but the SSTO minimum-fuel solve from the energy-state guess
+    /// takes 126 instead of 66 (docs/performance.md). A QP that fails without it is solved
+    /// again with it before any tolerance is relaxed.
+    pub qp_iterative_refinement: bool,
 }
 
 impl Default for SqpOptions {
@@ -110,6 +116,7 @@ impl Default for SqpOptions {
             qp_tol_gap_rel: 1e-12,
             qp_tol_feas: 1e-12,
             qp_max_iterations: 200,
+            qp_iterative_refinement: true,
         }
     }
 }

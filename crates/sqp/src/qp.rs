@@ -114,8 +114,28 @@ pub(crate) struct QpSolution {
     pub iterations: u32,
     /// True if Clarabel reported AlmostSolved or the solve needed a relaxed tolerance.
     pub reduced_accuracy: bool,
-    /// The relaxed Clarabel tolerance of the solve that succeeded, if the first one failed.
+    /// The retry that succeeded, if the first attempt failed.
+    pub retry: Option<QpAttempt>,
+}
+
+/// One Clarabel attempt of the retry ladder: its tolerances and whether each KKT solve is
+/// iteratively refined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct QpAttempt {
+    /// Gap and feasibility tolerance, or `None` for the solver's (`qp_tol_*`).
     pub relaxed_tolerance: Option<f64>,
+    /// Clarabel's iterative refinement of the KKT solves.
+    pub refine: bool,
+}
+
+impl QpAttempt {
+    /// What the log says of a retry that succeeded.
+    pub fn describe(&self) -> String {
+        match self.relaxed_tolerance {
+            Some(t) => format!("solved at the relaxed tolerance {t:.0e}"),
+            None => "solved with iterative refinement".to_string(),
+        }
+    }
 }
 
 /// The QP subproblem: layouts, value buffers and the two Clarabel solvers.
@@ -139,15 +159,36 @@ pub(crate) struct QpSubproblem {
     q_elastic: Vec<f64>,
     p_elastic_values: Vec<f64>,
     settings: DefaultSettings<f64>,
-    /// Clarabel solvers, set up on first use: `[plain, elastic][level]`, level 0 at the
-    /// solver's tolerances, level l > 0 at `RELAXED_TOLERANCES[l - 1]`.
-    solvers: [[Option<DefaultSolver<f64>>; 1 + RELAXED_TOLERANCES.len()]; 2],
+    /// The attempts in order: the solver's settings first, then the retries.
+    attempts: Vec<QpAttempt>,
+    /// Clarabel solvers, set up on first use: `[plain, elastic][attempt]`.
+    solvers: [Vec<Option<DefaultSolver<f64>>>; 2],
 }
 
 /// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
 /// stops with InsufficientProgress on degenerate QPs, e.g. a state bound active or nearly
 /// active at many consecutive nodes). Their solutions count as reduced accuracy.
 const RELAXED_TOLERANCES: [f64; 2] = [1e-9, 1e-6];
+
+/// The retry ladder for a first attempt with or without iterative refinement: without it,
+/// the same tolerances with refinement come first; every relaxed retry refines.
+fn attempt_ladder(refine_first: bool) -> Vec<QpAttempt> {
+    let mut ladder = vec![QpAttempt {
+        relaxed_tolerance: None,
+        refine: refine_first,
+    }];
+    if !refine_first {
+        ladder.push(QpAttempt {
+            relaxed_tolerance: None,
+            refine: true,
+        });
+    }
+    ladder.extend(RELAXED_TOLERANCES.iter().map(|&t| QpAttempt {
+        relaxed_tolerance: Some(t),
+        refine: true,
+    }));
+    ladder
+}
 
 impl QpSubproblem {
     /// Builds the layouts for `structure` with the Hessian pattern `hessian_entries`
@@ -262,8 +303,9 @@ impl QpSubproblem {
             q_plain: vec![0.0; n],
             q_elastic: vec![0.0; n + 2 * m],
             p_elastic_values,
-            settings,
+            attempts: attempt_ladder(settings.iterative_refinement_enable),
             solvers: Default::default(),
+            settings,
         }
     }
 
@@ -330,22 +372,27 @@ impl QpSubproblem {
         cones
     }
 
-    /// Solves the plain or elastic QP with the current values; when Clarabel fails at the
-    /// solver's tolerances, again at each of [`RELAXED_TOLERANCES`] in turn (a failure
-    /// message names every attempt).
+    /// Solves the plain or elastic QP with the current values; when Clarabel fails, again
+    /// with each retry of the ladder in turn (refinement, then each of
+    /// [`RELAXED_TOLERANCES`]); a failure message names every attempt.
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
         let mut failures = match self.solve_at(kind, 0) {
             QpOutcome::Failed(e) => e,
             other => return other,
         };
-        for (l, tolerance) in RELAXED_TOLERANCES.iter().enumerate() {
-            match self.solve_at(kind, l + 1) {
+        for level in 1..self.attempts.len() {
+            let attempt = self.attempts[level];
+            match self.solve_at(kind, level) {
                 QpOutcome::Failed(e) => {
-                    failures.push_str(&format!("; at the relaxed tolerance {tolerance:.0e}: {e}"));
+                    let what = match attempt.relaxed_tolerance {
+                        Some(t) => format!("at the relaxed tolerance {t:.0e}"),
+                        None => "with iterative refinement".to_string(),
+                    };
+                    failures.push_str(&format!("; {what}: {e}"));
                 }
                 QpOutcome::Solved(mut s) => {
-                    s.reduced_accuracy = true;
-                    s.relaxed_tolerance = Some(*tolerance);
+                    s.reduced_accuracy |= attempt.relaxed_tolerance.is_some();
+                    s.retry = Some(attempt);
                     return QpOutcome::Solved(s);
                 }
                 other => return other,
@@ -354,8 +401,7 @@ impl QpSubproblem {
         QpOutcome::Failed(failures)
     }
 
-    /// One Clarabel solve at tolerance `level` (0: the solver's, l > 0:
-    /// `RELAXED_TOLERANCES[l - 1]`).
+    /// One Clarabel solve with attempt `level` of the ladder.
     fn solve_at(&mut self, kind: QpKind, level: usize) -> QpOutcome {
         let n = self.n;
         let m = self.m;
@@ -384,15 +430,19 @@ impl QpSubproblem {
                 &self.a_plain,
                 &self.b_plain,
                 &self.q_plain,
-                &mut self.solvers[0][level],
+                &mut self.solvers[0],
             ),
             QpKind::Elastic(_) => (
                 &self.a_elastic,
                 &self.b_elastic,
                 &self.q_elastic,
-                &mut self.solvers[1][level],
+                &mut self.solvers[1],
             ),
         };
+        if slot.len() < self.attempts.len() {
+            slot.resize_with(self.attempts.len(), || None);
+        }
+        let slot = &mut slot[level];
         match slot {
             Some(solver) => {
                 let updated = solver
@@ -417,8 +467,9 @@ impl QpSubproblem {
                     p_values.clone(),
                 );
                 let mut settings = self.settings.clone();
-                if level > 0 {
-                    let t = RELAXED_TOLERANCES[level - 1];
+                let attempt = self.attempts[level];
+                settings.iterative_refinement_enable = attempt.refine;
+                if let Some(t) = attempt.relaxed_tolerance {
                     settings.tol_gap_abs = settings.tol_gap_abs.max(t);
                     settings.tol_gap_rel = settings.tol_gap_rel.max(t);
                     settings.tol_feas = settings.tol_feas.max(t);
@@ -484,7 +535,7 @@ impl QpSubproblem {
             elastic_slack,
             iterations: solver.solution.iterations,
             reduced_accuracy,
-            relaxed_tolerance: None,
+            retry: None,
         })
     }
 }

@@ -173,6 +173,7 @@ impl<'a> Run<'a> {
             tol_gap_rel: opt.qp_tol_gap_rel,
             tol_feas: opt.qp_tol_feas,
             max_iter: opt.qp_max_iterations,
+            iterative_refinement_enable: opt.qp_iterative_refinement,
             ..DefaultSettings::default()
         };
         settings.max_threads = 1;
@@ -458,8 +459,8 @@ impl<'a> Run<'a> {
             let text = match &out {
                 QpOutcome::Solved(s) => format!(
                     "       QP {kind:?}: {} in {} iterations, |d| = {:.3e}, elastic slack = {:.3e}",
-                    match s.relaxed_tolerance {
-                        Some(t) => format!("solved at the relaxed tolerance {t:.0e}"),
+                    match s.retry {
+                        Some(attempt) => attempt.describe(),
                         None if s.reduced_accuracy => "almost solved".to_string(),
                         None => "solved".to_string(),
                     },

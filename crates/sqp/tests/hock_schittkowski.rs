@@ -140,6 +140,23 @@ fn hock_schittkowski_with_relaxed_qp_retries() {
     assert!(results.len() >= 15);
 }
 
+/// Without Clarabel's iterative refinement the published optima are reached, and with
+/// unreachable QP tolerances (1e-30) every solve goes down the whole retry ladder (with
+/// refinement, then 1e-9, then 1e-6) and still reaches them.
+#[test]
+fn hock_schittkowski_without_qp_refinement() {
+    for tol in [1e-12, 1e-30] {
+        let results = run_set_with(&SqpOptions {
+            qp_iterative_refinement: false,
+            qp_tol_gap_abs: tol,
+            qp_tol_gap_rel: tol,
+            qp_tol_feas: tol,
+            ..SqpOptions::default()
+        });
+        assert!(results.len() >= 15);
+    }
+}
+
 #[test]
 fn hock_schittkowski_bfgs() {
     let results = run_set(HessianMode::Bfgs);

@@ -29,6 +29,13 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
                 "{} from {}: {} in {} iterations, {:.1} s; fuel {:.0} lb, time {:.1} s, re-integration deviation {:.1e}",
                 p.problem.name(), f.guess, f.status, f.iterations, f.solve_seconds, f.fuel_lb, f.time_s, f.reintegration_deviation
             );
+            if p.problem.name() == "min-time" {
+                // phi sits at its upper bound on 49 of 50 intervals; the stage-wise recursion
+                // that carries the active constraints keeps the final QPs exact-Hessian ones,
+                // so the solve converges to the tolerance (it ended at the acceptable level
+                // after a linear tail before)
+                assert_eq!(f.status, "Converged", "min-time from {}", f.guess);
+            }
             if f.converged {
                 // a converged solution satisfies its constraints and its re-integration
                 assert!(

@@ -21,6 +21,7 @@ mod problem;
 mod shooting_interval;
 mod solution;
 mod solve;
+mod stage_constraints;
 mod stagewise_convexification;
 mod transcription;
 

@@ -36,11 +36,24 @@
 //! stage matrices still sum to the Hessian. The recursion needs a Hessian without entries
 //! across stages (no boundary constraint coupling the initial and the final state); otherwise
 //! the solver falls back to per-block eigenvalue clipping.
+//!
+//! Active constraints: when the recursion above regularizes a stage at a nearly feasible
+//! iterate, it is run again carrying the active constraints (equality rows, fixed variables,
+//! controls held at a bound, inequality rows at a bound) backward like a constrained Riccati
+//! recursion (`stage_constraints`): the rows a stage's controls can meet get curvature
+//! `w C1' C1` (constant on the QP's feasible set, so the QP solution is unchanged), the rest
+//! go on to the previous stage as rows on its next state. That result is used if no stage
+//! needs the fallback; then the QP is again the exact-Hessian one (docs/shooting.md).
 
 use std::collections::HashMap;
 
 use ascent_sqp::{Convexification, ConvexificationInput, ConvexificationReport};
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+use crate::stage_constraints::{
+    add_constraint_curvature, constraint_active, fixed_by_bounds, held_at_bound, max_violation,
+    split_constraints,
+};
 
 /// Variables of one stage, in stage order.
 #[derive(Clone, Debug)]
@@ -56,6 +69,9 @@ struct Stage {
     /// Control variables q_k (empty at the last node).
     controls: Vec<usize>,
 }
+
+/// A constraint row on one stage's variables: (row, [(local index, Jacobian position)]).
+type StageRow = (usize, Vec<(usize, usize)>);
 
 /// What a stage whose reduced Hessian `R` is not positive definite gets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,6 +91,10 @@ pub struct StagewiseConvexification {
     pub floor: f64,
     /// Treatment of stages whose reduced Hessian is not positive definite.
     pub fallback: StageFallback,
+    /// When the plain recursion regularizes a stage at a nearly feasible iterate, try the
+    /// recursion that carries the active constraints (module docs) and use it if it needs no
+    /// regularization (default true).
+    pub active_set_recursion: bool,
     stages: Vec<Stage>,
     /// Continuity rows of each interval (nx rows).
     continuity_rows: Vec<Vec<usize>>,
@@ -84,6 +104,11 @@ pub struct StagewiseConvexification {
     hessian_position: HashMap<(usize, usize), usize>,
     /// Per stage: the Hessian entries it owns, as (local row, local col, position).
     owned: Vec<Vec<(usize, usize, usize)>>,
+    /// Per stage: the constraint rows (other than continuity and chaining) whose variables
+    /// all belong to the stage.
+    stage_rows: Vec<Vec<StageRow>>,
+    /// Per stage: the variables it owns (the last stage holding them), as (local, variable).
+    owned_variables: Vec<Vec<(usize, usize)>>,
 }
 
 impl StagewiseConvexification {
@@ -126,11 +151,14 @@ impl StagewiseConvexification {
         Self {
             floor,
             fallback,
+            active_set_recursion: true,
             stages,
             continuity_rows,
             jacobian_position,
             hessian_position: HashMap::new(),
             owned: Vec::new(),
+            stage_rows: Vec::new(),
+            owned_variables: Vec::new(),
         }
     }
 
@@ -138,6 +166,91 @@ impl StagewiseConvexification {
     fn stage_variables(&self, k: usize) -> Vec<usize> {
         let st = &self.stages[k];
         st.states.iter().chain(&st.controls).copied().collect()
+    }
+
+    /// Assigns every constraint row other than the dynamics to the last stage holding all its
+    /// variables, and every variable to the last stage holding it.
+    fn assign_rows(&mut self, input: &ConvexificationInput<'_>) {
+        let stages = self.stages.len();
+        let mut last_stage = vec![usize::MAX; input.variables];
+        let mut local = vec![0usize; input.variables];
+        let mut owned_variables = vec![Vec::new(); stages];
+        for k in 0..stages {
+            for (l, v) in self.stage_variables(k).into_iter().enumerate() {
+                last_stage[v] = k;
+                local[v] = l;
+            }
+        }
+        for (v, &k) in last_stage.iter().enumerate() {
+            if k != usize::MAX {
+                owned_variables[k].push((local[v], v));
+            }
+        }
+        let m = input.constraint_lower.len();
+        let mut columns: Vec<Vec<(usize, usize)>> = vec![Vec::new(); m];
+        for (p, (&r, &c)) in input
+            .jacobian_rows
+            .iter()
+            .zip(input.jacobian_cols)
+            .enumerate()
+        {
+            columns[r].push((c, p));
+        }
+        let dynamics: std::collections::HashSet<usize> =
+            self.continuity_rows.iter().flatten().copied().collect();
+        let mut stage_rows = vec![Vec::new(); stages];
+        for (r, cols) in columns.iter().enumerate() {
+            if dynamics.contains(&r) || cols.is_empty() {
+                continue;
+            }
+            // the last stage holding every variable of the row
+            'stage: for k in (0..stages).rev() {
+                let vars = self.stage_variables(k);
+                let mut entries = Vec::new();
+                for &(c, p) in cols {
+                    match vars.iter().position(|&v| v == c) {
+                        Some(l) => entries.push((l, p)),
+                        None => continue 'stage,
+                    }
+                }
+                stage_rows[k].push((r, entries));
+                break;
+            }
+        }
+        self.stage_rows = stage_rows;
+        self.owned_variables = owned_variables;
+    }
+
+    /// The active constraints stage k owns, as rows over its variables: active constraint
+    /// rows (equalities, inequalities at a bound with a multiplier of the pushing sign),
+    /// variables fixed by equal bounds, and controls held at a bound. (States held at a bound
+    /// are left out: with them the SSTO minimum-time solve ran to the iteration limit.)
+    fn local_constraints(&self, k: usize, input: &ConvexificationInput<'_>) -> Vec<DVector<f64>> {
+        let nz = self.stage_variables(k).len();
+        let ns = self.stages[k].states.len();
+        let mut rows = Vec::new();
+        for (r, entries) in &self.stage_rows[k] {
+            if constraint_active(input, *r) {
+                let mut row = DVector::zeros(nz);
+                for &(l, p) in entries {
+                    row[l] += input.jacobian_values[p];
+                }
+                rows.push(row);
+            }
+        }
+        for &(l, v) in &self.owned_variables[k] {
+            let held = if l < ns {
+                self.stages[k].fixed.contains(&l)
+            } else {
+                fixed_by_bounds(input, v) || held_at_bound(input, v)
+            };
+            if held {
+                let mut row = DVector::zeros(nz);
+                row[l] = 1.0;
+                rows.push(row);
+            }
+        }
+        rows
     }
 
     /// Assigns every Hessian entry to the last stage holding both its variables.
@@ -164,8 +277,12 @@ impl StagewiseConvexification {
     /// The stage-k Hessian block plus `FIXED_STATE_CURVATURE` (relative to the block's largest
     /// entry, at least 1) on the states fixed by equal bounds: those variables cannot move,
     /// so the QP solution is unchanged, and the recursion sees the terminal conditions.
-    fn stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
+    fn stage_matrix_with(&self, carry: bool, k: usize, h: &[f64]) -> DMatrix<f64> {
         let mut m = self.raw_stage_matrix(k, h);
+        if carry {
+            // the fixed states are carried as constraint rows instead
+            return m;
+        }
         let scale = m.amax().max(1.0);
         for &i in &self.stages[k].fixed {
             m[(i, i)] += FIXED_STATE_CURVATURE * scale;
@@ -232,17 +349,48 @@ impl StagewiseConvexification {
 /// 10 -> none in 100, 100 -> 63 (another local optimum).
 const FIXED_STATE_CURVATURE: f64 = 1.0;
 
+/// Largest constraint violation (scaled units) at which the recursion with the active
+/// constraints is tried: far from feasibility the active set is not yet known.
+const ACTIVE_SET_VIOLATION: f64 = 1e-2;
+
+/// Smallest eigenvalue of every reduced control Hessian the recursion with the active
+/// constraints must reach to be used (scaled units). At the floor of the plain recursion
+/// (1e-6) it was taken on Goddard's singular arc (reduced Hessian eigenvalues down to 3e-7 at
+/// the solution), whose exact-Hessian steps then stalled (iteration limit instead of 86).
+const ACTIVE_SET_FLOOR: f64 = 1e-5;
+
 /// Relative size of the smallest eigenvalue a mirrored reduced Hessian gets, against its
 /// largest one: keeps `R^-1` (and so the cost-to-go) bounded when `R` is indefinite.
 const RELATIVE_FLOOR: f64 = 1e-2;
 
 impl StagewiseConvexification {
-    /// One backward step at stage k: returns the convexified stage matrix and the cost-to-go
-    /// Hessian passed to stage k - 1, updating the report.
+    /// One backward step at stage k with the constraint rows on its variables (the carried
+    /// rows of stage k + 1 moved back through the dynamics, and its own): the rows its controls
+    /// meet get curvature, the rest go back to stage k - 1. Returns the convexified stage
+    /// matrix, the cost-to-go Hessian and the rows passed to stage k - 1.
     fn backward_step(
         &self,
         k: usize,
+        mut hbar: DMatrix<f64>,
+        constraints: &[DVector<f64>],
+        floor: f64,
+        report: &mut ConvexificationReport,
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let ns = self.stages[k].states.len();
+        let split = split_constraints(constraints, ns);
+        add_constraint_curvature(&mut hbar, &split.control_rows, ns, floor);
+        let (stage, pk) = self.reduced_step(k, hbar, floor, report);
+        (stage, pk, split.state_rows)
+    }
+
+    /// The recursion step of stage k on `hbar` (`[Q S'; S R]`): the stage matrix with zero
+    /// Schur complement and `P_k = Q - S' R^-1 S` when R has all eigenvalues at least
+    /// `floor`, else the fallback.
+    fn reduced_step(
+        &self,
+        k: usize,
         hbar: DMatrix<f64>,
+        floor: f64,
         report: &mut ConvexificationReport,
     ) -> (DMatrix<f64>, DMatrix<f64>) {
         let ns = self.stages[k].states.len();
@@ -256,23 +404,18 @@ impl StagewiseConvexification {
             r_eigen.eigenvalues.min()
         };
         let mut eigenvalues = r_eigen.eigenvalues.clone();
-        if r_min < self.floor {
+        if r_min < floor {
             report.modified_blocks += 1;
             match self.fallback {
                 StageFallback::RegularizeStage => {
-                    let (stage, raised) = modify_eigenvalues(&hbar, self.floor, |l, f| l.max(f));
+                    let (stage, raised) = modify_eigenvalues(&hbar, floor, |l, f| l.max(f));
                     report.regularization = report.regularization.max(raised);
                     return (stage, DMatrix::zeros(ns, ns));
                 }
                 StageFallback::MirrorReducedHessian => {
-                    let least = self.floor.max(RELATIVE_FLOOR * eigenvalues.amax());
-                    eigenvalues = eigenvalues.map(|l| {
-                        if l >= self.floor {
-                            l
-                        } else {
-                            l.abs().max(least)
-                        }
-                    });
+                    let least = floor.max(RELATIVE_FLOOR * eigenvalues.amax());
+                    eigenvalues =
+                        eigenvalues.map(|l| if l >= floor { l } else { l.abs().max(least) });
                     report.regularization = report.regularization.max(eigenvalues.min() - r_min);
                 }
             }
@@ -319,6 +462,47 @@ fn modify_eigenvalues(
     (v * DMatrix::from_diagonal(&new) * v.transpose(), raised)
 }
 
+impl StagewiseConvexification {
+    /// The backward recursion: the convexified stage matrices and the report. With
+    /// `carried_floor`, the active constraints are carried along the stages and every reduced
+    /// Hessian must reach that floor (at least `floor`); without, the plain recursion.
+    fn recursion(
+        &self,
+        input: &ConvexificationInput<'_>,
+        hessian_values: &[f64],
+        carried_floor: Option<f64>,
+    ) -> (Vec<DMatrix<f64>>, ConvexificationReport) {
+        let carry = carried_floor.is_some();
+        let floor = carried_floor.map_or(self.floor, |f| f.max(self.floor));
+        let n = self.stages.len() - 1;
+        let mut report = ConvexificationReport::default();
+        let mut convexified = vec![DMatrix::zeros(0, 0); n + 1];
+        // P_N = H_N; the terminal stage keeps H_N - P_N = 0.
+        let mut p = self.stage_matrix_with(carry, n, hessian_values);
+        convexified[n] = DMatrix::zeros(p.nrows(), p.ncols());
+        let mut d = if carry {
+            split_constraints(&self.local_constraints(n, input), p.nrows()).state_rows
+        } else {
+            DMatrix::zeros(0, p.nrows())
+        };
+        for k in (0..n).rev() {
+            let ab = self.dynamics_matrix(k, input);
+            let hbar = self.stage_matrix_with(carry, k, hessian_values) + ab.transpose() * &p * &ab;
+            let mut rows: Vec<DVector<f64>> = Vec::new();
+            if carry {
+                let m = &d * &ab;
+                rows.extend((0..m.nrows()).map(|i| m.row(i).transpose()));
+                rows.extend(self.local_constraints(k, input));
+            }
+            let (stage, pk, dk) = self.backward_step(k, hbar, &rows, floor, &mut report);
+            convexified[k] = stage;
+            p = pk;
+            d = dk;
+        }
+        (convexified, report)
+    }
+}
+
 impl Convexification for StagewiseConvexification {
     fn required_pattern(
         &self,
@@ -358,20 +542,22 @@ impl Convexification for StagewiseConvexification {
                 .map(|(p, (&r, &c))| ((r, c), p))
                 .collect();
             self.assign_entries();
+            self.assign_rows(input);
         }
-        let n = self.stages.len() - 1;
-        let mut report = ConvexificationReport::default();
-        let mut convexified = vec![DMatrix::zeros(0, 0); n + 1];
-        // P_N = H_N; the terminal stage keeps H_N - P_N = 0.
-        let mut p = self.stage_matrix(n, hessian_values);
-        convexified[n] = DMatrix::zeros(p.nrows(), p.ncols());
-        for k in (0..n).rev() {
-            let ab = self.dynamics_matrix(k, input);
-            let hbar = self.stage_matrix(k, hessian_values) + ab.transpose() * &p * &ab;
-            let (stage, pk) = self.backward_step(k, hbar, &mut report);
-            convexified[k] = stage;
-            p = pk;
-        }
+        let plain = self.recursion(input, hessian_values, None);
+        let (convexified, report) = if self.active_set_recursion
+            && plain.1.modified_blocks > 0
+            && max_violation(input) < ACTIVE_SET_VIOLATION
+        {
+            let carried = self.recursion(input, hessian_values, Some(ACTIVE_SET_FLOOR));
+            if carried.1.modified_blocks == 0 {
+                carried
+            } else {
+                plain
+            }
+        } else {
+            plain
+        };
         for owned in &self.owned {
             for &(_, _, p) in owned {
                 hessian_values[p] = 0.0;
@@ -480,37 +666,12 @@ mod tests {
 
     /// Solves min 1/2 d'Hd + g'd s.t. J d = 0, d[s_0] = (0.3, -0.2) through the dense KKT
     /// system.
-    fn solve_qp(qp: &TestQp, h: &DMatrix<f64>) -> nalgebra::DVector<f64> {
-        let rows = qp.continuity_rows.len() * 2 + 2;
-        let n = qp.n;
-        let mut kkt = DMatrix::zeros(n + rows, n + rows);
-        kkt.view_mut((0, 0), (n, n)).copy_from(h);
-        for &(r, v, a) in &qp.jacobian {
-            kkt[(n + r, v)] = a;
-            kkt[(v, n + r)] = a;
-        }
-        for i in 0..2 {
-            let r = n + rows - 2 + i;
-            kkt[(r, i)] = 1.0;
-            kkt[(i, r)] = 1.0;
-        }
-        let mut rhs = nalgebra::DVector::zeros(n + rows);
-        let mut seed = 99;
-        for j in 0..n {
-            rhs[j] = -noise(&mut seed);
-        }
-        // the initial-state rows carry a step; the continuity rows are consistent (b = 0)
-        rhs[n + rows - 2] = 0.3;
-        rhs[n + rows - 1] = -0.2;
-        kkt.lu()
-            .solve(&rhs)
-            .expect("KKT matrix is regular")
-            .rows(0, n)
-            .into()
+    fn solve_qp(qp: &TestQp, h: &DMatrix<f64>) -> DVector<f64> {
+        solve_qp_holding(qp, h, &[])
     }
 
-    /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
-    fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
+    /// The test QP's Hessian, summed from its pieces.
+    fn dense_hessian(qp: &TestQp) -> DMatrix<f64> {
         let mut dense = DMatrix::zeros(qp.n, qp.n);
         for (inputs, h) in &qp.pieces {
             for (a, &va) in inputs.iter().enumerate() {
@@ -519,6 +680,12 @@ mod tests {
                 }
             }
         }
+        dense
+    }
+
+    /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
+    fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
+        let dense = dense_hessian(qp);
         let jacobian_pattern: Vec<(usize, usize)> =
             qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
         let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
@@ -563,6 +730,10 @@ mod tests {
             constraint_upper: &zeros,
             constraint_values: &zeros,
             multipliers: &zeros,
+            variable_values: &[],
+            variable_lower: &[],
+            variable_upper: &[],
+            bound_multipliers: &[],
             blocks: &[],
         };
         let report = strategy.convexify(&input, &mut values).unwrap();
@@ -602,5 +773,141 @@ mod tests {
     #[test]
     fn piecewise_linear_qp_solution_is_unchanged() {
         check_same_solution(true);
+    }
+
+    /// Solves the test QP with the steps of `fixed` variables held at 0 besides the
+    /// initial-state step, through the dense KKT system.
+    fn solve_qp_holding(qp: &TestQp, h: &DMatrix<f64>, fixed: &[usize]) -> DVector<f64> {
+        let m = qp.continuity_rows.len() * 2;
+        let rows = m + 2 + fixed.len();
+        let n = qp.n;
+        let mut kkt = DMatrix::zeros(n + rows, n + rows);
+        kkt.view_mut((0, 0), (n, n)).copy_from(h);
+        for &(r, v, a) in &qp.jacobian {
+            kkt[(n + r, v)] = a;
+            kkt[(v, n + r)] = a;
+        }
+        for (i, &v) in [0, 1].iter().chain(fixed).enumerate() {
+            kkt[(n + m + i, v)] = 1.0;
+            kkt[(v, n + m + i)] = 1.0;
+        }
+        let mut rhs = DVector::zeros(n + rows);
+        let mut seed = 99;
+        for j in 0..n {
+            rhs[j] = -noise(&mut seed);
+        }
+        rhs[n + m] = 0.3;
+        rhs[n + m + 1] = -0.2;
+        kkt.lu()
+            .solve(&rhs)
+            .expect("KKT matrix is regular")
+            .rows(0, n)
+            .into()
+    }
+
+    /// A terminal state fixed by equal bounds, with strong negative curvature along it, and
+    /// the last control held at its upper bound, with negative curvature in that control: the
+    /// plain recursion regularizes the last stage, the recursion carrying the active constraints needs no regularization and
+    /// leaves the QP solution (those steps held at zero) unchanged.
+    #[test]
+    fn carried_active_constraints_keep_the_qp_solution() {
+        let mut qp = test_qp(false);
+        let (terminal_state, last_control) = (12, 11);
+        let last = qp
+            .pieces
+            .iter()
+            .position(|(v, _)| v.contains(&last_control))
+            .unwrap();
+        qp.pieces[last].1[(2, 2)] -= 20.0;
+        // strong negative curvature along the fixed terminal state
+        let terminal = qp
+            .pieces
+            .iter()
+            .position(|(v, _)| v[0] == terminal_state)
+            .unwrap();
+        qp.pieces[terminal].1[(0, 0)] = -30.0;
+        let dense = dense_hessian(&qp);
+        let jacobian_pattern: Vec<(usize, usize)> =
+            qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
+        let jacobian_rows: Vec<usize> = jacobian_pattern.iter().map(|e| e.0).collect();
+        let jacobian_cols: Vec<usize> = jacobian_pattern.iter().map(|e| e.1).collect();
+        let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
+        let mut fixed = vec![false; qp.n];
+        for v in [0, 1, terminal_state] {
+            fixed[v] = true;
+        }
+        let (mut lower, mut upper) = (vec![-10.0; qp.n], vec![10.0; qp.n]);
+        let mut values = vec![0.0; qp.n];
+        let mut bound_multipliers = vec![0.0; qp.n];
+        for v in [0, 1, terminal_state] {
+            (lower[v], upper[v]) = (0.0, 0.0);
+        }
+        upper[last_control] = 1.0;
+        values[last_control] = 1.0;
+        bound_multipliers[last_control] = 2.0;
+        let m = qp.continuity_rows.len() * 2;
+        let zeros = vec![0.0; m];
+        let run = |active_set_recursion: bool| {
+            let mut strategy = StagewiseConvexification::new(
+                1e-8,
+                StageFallback::RegularizeStage,
+                &fixed,
+                qp.stage_states.clone(),
+                vec![Vec::new(); qp.stage_states.len()],
+                qp.stage_controls.clone(),
+                qp.continuity_rows.clone(),
+                &jacobian_pattern,
+            );
+            strategy.active_set_recursion = active_set_recursion;
+            let mut pattern = strategy.required_pattern(qp.n, &[], &[]);
+            pattern.extend((0..qp.n).map(|j| (j, j)));
+            pattern.sort_by_key(|&(r, c)| (c, r));
+            pattern.dedup();
+            let rows: Vec<usize> = pattern.iter().map(|e| e.0).collect();
+            let cols: Vec<usize> = pattern.iter().map(|e| e.1).collect();
+            let mut h: Vec<f64> = pattern.iter().map(|&(r, c)| dense[(r, c)]).collect();
+            let input = ConvexificationInput {
+                variables: qp.n,
+                iteration: 0,
+                hessian_rows: &rows,
+                hessian_cols: &cols,
+                jacobian_rows: &jacobian_rows,
+                jacobian_cols: &jacobian_cols,
+                jacobian_values: &jacobian_values,
+                constraint_lower: &zeros,
+                constraint_upper: &zeros,
+                constraint_values: &zeros,
+                multipliers: &zeros,
+                variable_values: &values,
+                variable_lower: &lower,
+                variable_upper: &upper,
+                bound_multipliers: &bound_multipliers,
+                blocks: &[],
+            };
+            let report = strategy.convexify(&input, &mut h).unwrap();
+            let mut convex = DMatrix::zeros(qp.n, qp.n);
+            for (&(r, c), v) in pattern.iter().zip(&h) {
+                convex[(r, c)] = *v;
+                convex[(c, r)] = *v;
+            }
+            (convex, report)
+        };
+        let (_, plain) = run(false);
+        assert!(
+            plain.modified_blocks > 0,
+            "the plain recursion must regularize"
+        );
+        let (convex, report) = run(true);
+        assert_eq!(report.modified_blocks, 0, "{report:?}");
+        let convex_min = SymmetricEigen::new(convex.clone()).eigenvalues.min();
+        assert!(
+            convex_min > -1e-9,
+            "convexified Hessian not PSD: {convex_min}"
+        );
+        let held = [terminal_state, last_control];
+        let d_exact = solve_qp_holding(&qp, &dense, &held);
+        let d_convex = solve_qp_holding(&qp, &convex, &held);
+        let err = (&d_exact - &d_convex).amax() / d_exact.amax();
+        assert!(err < 1e-10, "QP solutions differ by {err:e}");
     }
 }

@@ -37,6 +37,15 @@ pub struct ConvexificationInput<'a> {
     pub constraint_values: &'a [f64],
     /// Current constraint multipliers (sign convention of the crate docs).
     pub multipliers: &'a [f64],
+    /// Current variable values x.
+    pub variable_values: &'a [f64],
+    /// Variable lower bounds x_L.
+    pub variable_lower: &'a [f64],
+    /// Variable upper bounds x_U.
+    pub variable_upper: &'a [f64],
+    /// Current bound multipliers nu (positive at an active upper bound, negative at an
+    /// active lower bound).
+    pub bound_multipliers: &'a [f64],
     /// Variable blocks (a single block 0..n when the problem gave none).
     pub blocks: &'a [Range<usize>],
 }
@@ -249,6 +258,10 @@ mod tests {
             constraint_upper: &[],
             constraint_values: &[],
             multipliers: &[],
+            variable_values: &[],
+            variable_lower: &[],
+            variable_upper: &[],
+            bound_multipliers: &[],
             blocks,
         }
     }

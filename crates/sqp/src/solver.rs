@@ -328,6 +328,7 @@ impl<'a> Run<'a> {
         point: &Point,
         jacobian: &[f64],
         multipliers: &[f64],
+        bound_multipliers: &[f64],
     ) -> Result<ConvexificationReport, (SqpStatus, String)> {
         let t = Instant::now();
         let result = if let Some((bfgs, pos)) = &self.bfgs {
@@ -374,6 +375,10 @@ impl<'a> Run<'a> {
                             constraint_upper: &self.st.constraint_upper,
                             constraint_values: &point.constraints,
                             multipliers,
+                            variable_values: &point.x,
+                            variable_lower: &self.st.variable_lower,
+                            variable_upper: &self.st.variable_upper,
+                            bound_multipliers,
                             blocks: &self.blocks,
                         };
                         self.convexification
@@ -675,7 +680,7 @@ impl<'a> Run<'a> {
             }
 
             // QP Hessian
-            let report = match self.build_hessian(iteration, &point, &jacobian, &lambda) {
+            let report = match self.build_hessian(iteration, &point, &jacobian, &lambda, &nu) {
                 Ok(r) => r,
                 Err((status, msg)) => {
                     let p = if status == SqpStatus::EvaluationError {

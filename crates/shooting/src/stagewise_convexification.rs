@@ -356,7 +356,8 @@ const ACTIVE_SET_VIOLATION: f64 = 1e-2;
 /// Smallest eigenvalue of every reduced control Hessian the recursion with the active
 /// constraints must reach to be used (scaled units). At the floor of the plain recursion
 /// (1e-6) it was taken on Goddard's singular arc (reduced Hessian eigenvalues down to 3e-7 at
-/// the solution), whose exact-Hessian steps then stalled (iteration limit instead of 86).
+/// the solution), whose exact-Hessian steps then stalled (iteration limit instead of 86 with
+/// the merit penalty rule of the time).
 const ACTIVE_SET_FLOOR: f64 = 1e-5;
 
 /// Relative size of the smallest eigenvalue a mirrored reduced Hessian gets, against its

@@ -127,10 +127,6 @@ impl Sqp {
     }
 }
 
-/// A penalty more than this factor above the required value is divided by it (once per
-/// iteration), so that an early spike in the multipliers does not keep steps short.
-const PENALTY_DECREASE_RATIO: f64 = 10.0;
-
 /// Iterates whose merit the non-monotone line search may not exceed (1 = monotone).
 /// State of one solve.
 struct Run<'a> {
@@ -828,18 +824,13 @@ impl<'a> Run<'a> {
                         elastic = true;
                         continue;
                     }
+                    // the penalty never decreases: lowered (it was divided by 10 when 10 times
+                    // above the required value), orbit raising let the objective run ahead of
+                    // feasibility (34 iterations at N = 50 instead of 20, docs/performance.md)
                     if penalty < required {
                         penalty = 1.2 * required + 1e-8;
                         self.log
                             .line(2, &format!("       penalty raised to {penalty:.3e}"));
-                    } else if penalty > PENALTY_DECREASE_RATIO * (1.2 * required + 1e-8) {
-                        // a penalty far above what the current step needs (set by poor
-                        // early multipliers) only shortens steps: let it come down gradually
-                        penalty = (penalty / PENALTY_DECREASE_RATIO)
-                            .max(1.2 * required + 1e-8)
-                            .max(self.opt.initial_penalty);
-                        self.log
-                            .line(2, &format!("       penalty lowered to {penalty:.3e}"));
                     }
                 }
                 // Non-monotone reference (Grippo, Lampariello & Lucidi 1986): the largest merit,

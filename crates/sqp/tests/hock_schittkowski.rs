@@ -157,6 +157,31 @@ fn hock_schittkowski_without_qp_refinement() {
     }
 }
 
+/// The l1 merit penalty never decreases along a solve (it used to be divided by 10 when far
+/// above the required value, which let HS27 with BFGS take 40 iterations instead of 27).
+#[test]
+fn merit_penalty_never_decreases() {
+    for mode in [HessianMode::Exact, HessianMode::Bfgs] {
+        for (name, r) in run_set(mode) {
+            let penalties: Vec<f64> = r
+                .history
+                .iter()
+                .skip(1)
+                .map(|h| h.penalty)
+                .filter(|p| p.is_finite())
+                .collect();
+            for w in penalties.windows(2) {
+                assert!(
+                    w[1] >= w[0],
+                    "{name} ({mode:?}): penalty {} -> {}",
+                    w[0],
+                    w[1]
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn hock_schittkowski_bfgs() {
     let results = run_set(HessianMode::Bfgs);

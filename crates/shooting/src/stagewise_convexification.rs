@@ -466,7 +466,9 @@ fn modify_eigenvalues(
 impl StagewiseConvexification {
     /// The backward recursion: the convexified stage matrices and the report. With
     /// `carried_floor`, the active constraints are carried along the stages and every reduced
-    /// Hessian must reach that floor (at least `floor`); without, the plain recursion.
+    /// Hessian must reach that floor (at least `floor`); such a recursion stops at the first
+    /// stage that needs the fallback (its result is then not used, and the report says so).
+    /// Without, the plain recursion.
     fn recursion(
         &self,
         input: &ConvexificationInput<'_>,
@@ -496,6 +498,9 @@ impl StagewiseConvexification {
                 rows.extend(self.local_constraints(k, input));
             }
             let (stage, pk, dk) = self.backward_step(k, hbar, &rows, floor, &mut report);
+            if carry && report.modified_blocks > 0 {
+                break;
+            }
             convexified[k] = stage;
             p = pk;
             d = dk;
@@ -684,26 +689,27 @@ mod tests {
         dense
     }
 
-    /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
-    fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
-        let dense = dense_hessian(qp);
-        let jacobian_pattern: Vec<(usize, usize)> =
-            qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
-        let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
-        let mut fixed = vec![false; qp.n];
-        fixed[0] = true;
-        fixed[1] = true;
-        let chained = vec![Vec::new(); qp.stage_states.len()];
-        let mut strategy = StagewiseConvexification::new(
-            1e-8,
-            StageFallback::RegularizeStage,
-            &fixed,
-            qp.stage_states.clone(),
-            chained,
-            qp.stage_controls.clone(),
-            qp.continuity_rows.clone(),
-            &jacobian_pattern,
-        );
+    /// What the strategy sees of the test QP besides its Hessian: the Jacobian pattern (empty:
+    /// no constraint rows of its own), the constraint values (also their bounds and
+    /// multipliers), x with its bounds and the bound multipliers (empty: none).
+    struct TestPoint<'a> {
+        jacobian_rows: &'a [usize],
+        jacobian_cols: &'a [usize],
+        constraints: &'a [f64],
+        x: &'a [f64],
+        lower: &'a [f64],
+        upper: &'a [f64],
+        bound_multipliers: &'a [f64],
+    }
+
+    /// Runs `strategy` on the Hessian `dense` of the test QP in the QP pattern (the strategy's,
+    /// the pieces', the diagonal); returns the convexified Hessian and the report.
+    fn run_strategy(
+        strategy: &mut StagewiseConvexification,
+        qp: &TestQp,
+        dense: &DMatrix<f64>,
+        point: &TestPoint<'_>,
+    ) -> (DMatrix<f64>, ConvexificationReport) {
         let mut pattern: Vec<(usize, usize)> = strategy.required_pattern(qp.n, &[], &[]);
         for (inputs, _) in &qp.pieces {
             for &a in inputs {
@@ -718,23 +724,23 @@ mod tests {
         let rows: Vec<usize> = pattern.iter().map(|e| e.0).collect();
         let cols: Vec<usize> = pattern.iter().map(|e| e.1).collect();
         let mut values: Vec<f64> = pattern.iter().map(|&(r, c)| dense[(r, c)]).collect();
-        let zeros = vec![0.0; qp.jacobian.len()];
+        let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
         let input = ConvexificationInput {
             variables: qp.n,
             iteration: 0,
             hessian_rows: &rows,
             hessian_cols: &cols,
-            jacobian_rows: &[],
-            jacobian_cols: &[],
+            jacobian_rows: point.jacobian_rows,
+            jacobian_cols: point.jacobian_cols,
             jacobian_values: &jacobian_values,
-            constraint_lower: &zeros,
-            constraint_upper: &zeros,
-            constraint_values: &zeros,
-            multipliers: &zeros,
-            variable_values: &[],
-            variable_lower: &[],
-            variable_upper: &[],
-            bound_multipliers: &[],
+            constraint_lower: point.constraints,
+            constraint_upper: point.constraints,
+            constraint_values: point.constraints,
+            multipliers: point.constraints,
+            variable_values: point.x,
+            variable_lower: point.lower,
+            variable_upper: point.upper,
+            bound_multipliers: point.bound_multipliers,
             blocks: &[],
         };
         let report = strategy.convexify(&input, &mut values).unwrap();
@@ -743,6 +749,39 @@ mod tests {
             convex[(r, c)] = *v;
             convex[(c, r)] = *v;
         }
+        (convex, report)
+    }
+
+    /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
+    fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
+        let dense = dense_hessian(qp);
+        let jacobian_pattern: Vec<(usize, usize)> =
+            qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
+        let mut fixed = vec![false; qp.n];
+        fixed[0] = true;
+        fixed[1] = true;
+        let chained = vec![Vec::new(); qp.stage_states.len()];
+        let mut strategy = StagewiseConvexification::new(
+            1e-8,
+            StageFallback::RegularizeStage,
+            &fixed,
+            qp.stage_states.clone(),
+            chained,
+            qp.stage_controls.clone(),
+            qp.continuity_rows.clone(),
+            &jacobian_pattern,
+        );
+        let zeros = vec![0.0; qp.jacobian.len()];
+        let point = TestPoint {
+            jacobian_rows: &[],
+            jacobian_cols: &[],
+            constraints: &zeros,
+            x: &[],
+            lower: &[],
+            upper: &[],
+            bound_multipliers: &[],
+        };
+        let (convex, report) = run_strategy(&mut strategy, qp, &dense, &point);
         (dense, convex, report)
     }
 
@@ -832,7 +871,6 @@ mod tests {
             qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
         let jacobian_rows: Vec<usize> = jacobian_pattern.iter().map(|e| e.0).collect();
         let jacobian_cols: Vec<usize> = jacobian_pattern.iter().map(|e| e.1).collect();
-        let jacobian_values: Vec<f64> = qp.jacobian.iter().map(|&(_, _, a)| a).collect();
         let mut fixed = vec![false; qp.n];
         for v in [0, 1, terminal_state] {
             fixed[v] = true;
@@ -860,38 +898,16 @@ mod tests {
                 &jacobian_pattern,
             );
             strategy.active_set_recursion = active_set_recursion;
-            let mut pattern = strategy.required_pattern(qp.n, &[], &[]);
-            pattern.extend((0..qp.n).map(|j| (j, j)));
-            pattern.sort_by_key(|&(r, c)| (c, r));
-            pattern.dedup();
-            let rows: Vec<usize> = pattern.iter().map(|e| e.0).collect();
-            let cols: Vec<usize> = pattern.iter().map(|e| e.1).collect();
-            let mut h: Vec<f64> = pattern.iter().map(|&(r, c)| dense[(r, c)]).collect();
-            let input = ConvexificationInput {
-                variables: qp.n,
-                iteration: 0,
-                hessian_rows: &rows,
-                hessian_cols: &cols,
+            let point = TestPoint {
                 jacobian_rows: &jacobian_rows,
                 jacobian_cols: &jacobian_cols,
-                jacobian_values: &jacobian_values,
-                constraint_lower: &zeros,
-                constraint_upper: &zeros,
-                constraint_values: &zeros,
-                multipliers: &zeros,
-                variable_values: &values,
-                variable_lower: &lower,
-                variable_upper: &upper,
+                constraints: &zeros,
+                x: &values,
+                lower: &lower,
+                upper: &upper,
                 bound_multipliers: &bound_multipliers,
-                blocks: &[],
             };
-            let report = strategy.convexify(&input, &mut h).unwrap();
-            let mut convex = DMatrix::zeros(qp.n, qp.n);
-            for (&(r, c), v) in pattern.iter().zip(&h) {
-                convex[(r, c)] = *v;
-                convex[(c, r)] = *v;
-            }
-            (convex, report)
+            run_strategy(&mut strategy, &qp, &dense, &point)
         };
         let (_, plain) = run(false);
         assert!(

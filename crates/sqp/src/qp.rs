@@ -129,11 +129,11 @@ pub(crate) struct QpAttempt {
 }
 
 impl QpAttempt {
-    /// What the log says of a retry that succeeded.
-    pub fn describe(&self) -> String {
+    /// How a retry differs from the first attempt, e.g. "at the relaxed tolerance 1e-9".
+    pub fn label(&self) -> String {
         match self.relaxed_tolerance {
-            Some(t) => format!("solved at the relaxed tolerance {t:.0e}"),
-            None => "solved with iterative refinement".to_string(),
+            Some(t) => format!("at the relaxed tolerance {t:.0e}"),
+            None => "with iterative refinement".to_string(),
         }
     }
 }
@@ -286,6 +286,7 @@ impl QpSubproblem {
             terms.push((rows + m + i, q, Term::Constant(-1.0)));
         }
         let a_elastic = AssembledMatrix::new(rows + 2 * m, n + 2 * m, &terms);
+        let attempts = attempt_ladder(settings.iterative_refinement_enable);
         QpSubproblem {
             n,
             m,
@@ -303,8 +304,8 @@ impl QpSubproblem {
             q_plain: vec![0.0; n],
             q_elastic: vec![0.0; n + 2 * m],
             p_elastic_values,
-            attempts: attempt_ladder(settings.iterative_refinement_enable),
-            solvers: Default::default(),
+            solvers: std::array::from_fn(|_| (0..attempts.len()).map(|_| None).collect()),
+            attempts,
             settings,
         }
     }
@@ -384,11 +385,7 @@ impl QpSubproblem {
             let attempt = self.attempts[level];
             match self.solve_at(kind, level) {
                 QpOutcome::Failed(e) => {
-                    let what = match attempt.relaxed_tolerance {
-                        Some(t) => format!("at the relaxed tolerance {t:.0e}"),
-                        None => "with iterative refinement".to_string(),
-                    };
-                    failures.push_str(&format!("; {what}: {e}"));
+                    failures.push_str(&format!("; {}: {e}", attempt.label()));
                 }
                 QpOutcome::Solved(mut s) => {
                     s.reduced_accuracy |= attempt.relaxed_tolerance.is_some();
@@ -439,9 +436,6 @@ impl QpSubproblem {
                 &mut self.solvers[1],
             ),
         };
-        if slot.len() < self.attempts.len() {
-            slot.resize_with(self.attempts.len(), || None);
-        }
         let slot = &mut slot[level];
         match slot {
             Some(solver) => {

@@ -461,7 +461,7 @@ impl<'a> Run<'a> {
                 QpOutcome::Solved(s) => format!(
                     "       QP {kind:?}: {} in {} iterations, |d| = {:.3e}, elastic slack = {:.3e}",
                     match s.retry {
-                        Some(attempt) => attempt.describe(),
+                        Some(attempt) => format!("solved {}", attempt.label()),
                         None if s.reduced_accuracy => "almost solved".to_string(),
                         None => "solved".to_string(),
                     },

@@ -170,6 +170,7 @@ fn check_prints_the_dimensions() {
         "{s}"
     );
     assert!(s.contains("QP refinement off"), "{s}");
+    assert!(s.contains("QP active-set prediction on"), "{s}");
 }
 
 #[test]

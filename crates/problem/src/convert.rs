@@ -935,6 +935,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         acceptable_iterations: s.acceptable_iterations,
         nonmonotone_memory: s.nonmonotone_memory,
         qp_iterative_refinement: s.qp_iterative_refinement,
+        qp_active_set_prediction: s.qp_active_set_prediction,
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,
         ..Default::default()

@@ -380,6 +380,9 @@ pub struct SolverSpec {
     /// Clarabel's iterative refinement of the KKT solves in each QP (default true; false is
     /// faster on small problems, docs/sqp.md).
     pub qp_iterative_refinement: bool,
+    /// Solve each QP first on the active set predicted from the previous QP (one KKT
+    /// factorization, accepted only at a KKT point of the whole QP; default true, docs/sqp.md).
+    pub qp_active_set_prediction: bool,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -397,6 +400,7 @@ impl Default for SolverSpec {
             acceptable_iterations: 15,
             nonmonotone_memory: 1,
             qp_iterative_refinement: true,
+            qp_active_set_prediction: true,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

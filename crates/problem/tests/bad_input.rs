@@ -135,6 +135,12 @@ fn wrong_types() {
         "solver.qp_iterative_refinement",
         &["invalid type", "boolean"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"qp_active_set_prediction\": 1}, \"objective\": {",
+        "solver.qp_active_set_prediction",
+        &["invalid type", "boolean"],
+    );
 }
 
 #[test]

@@ -18,6 +18,7 @@
 //! `grad f + J' lambda + nu = 0`; a multiplier is positive when its upper bound is
 //! active and negative when its lower bound is active.
 
+mod active_set;
 mod bfgs;
 mod convexification;
 mod csc_layout;

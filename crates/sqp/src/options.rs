@@ -88,6 +88,11 @@ pub struct SqpOptions {
     /// takes 126 instead of 66 (docs/performance.md). A QP that fails without it is solved
     /// again with it before any tolerance is relaxed.
     pub qp_iterative_refinement: bool,
+    /// Solve each QP first on the active set predicted from the previous QP's solution (one
+    /// KKT factorization with Clarabel's QDLDL, accepted only if it is a KKT point of the
+    /// whole QP), and call Clarabel's interior-point method only when it is not (default
+    /// true).
+    pub qp_active_set_prediction: bool,
 }
 
 impl Default for SqpOptions {
@@ -117,6 +122,7 @@ impl Default for SqpOptions {
             qp_tol_feas: 1e-12,
             qp_max_iterations: 200,
             qp_iterative_refinement: true,
+            qp_active_set_prediction: true,
         }
     }
 }

@@ -15,6 +15,7 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
+use crate::active_set::ActiveSetKkt;
 use crate::csc_layout::CscLayout;
 use crate::problem::{is_finite_bound, NlpStructure};
 
@@ -116,6 +117,9 @@ pub(crate) struct QpSolution {
     pub reduced_accuracy: bool,
     /// The retry that succeeded, if the first attempt failed.
     pub retry: Option<QpAttempt>,
+    /// Solved on the active set predicted from the previous QP (one KKT factorization,
+    /// no Clarabel iterations).
+    pub predicted: bool,
 }
 
 /// One Clarabel attempt of the retry ladder: its tolerances and whether each KKT solve is
@@ -163,6 +167,9 @@ pub(crate) struct QpSubproblem {
     attempts: Vec<QpAttempt>,
     /// Clarabel solvers, set up on first use: `[plain, elastic][attempt]`.
     solvers: [Vec<Option<DefaultSolver<f64>>>; 2],
+    /// The plain QP solved on the active set predicted from the previous plain QP
+    /// (`None` when the option is off).
+    active_set: Option<ActiveSetKkt>,
 }
 
 /// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
@@ -197,6 +204,7 @@ impl QpSubproblem {
         structure: &NlpStructure,
         hessian_entries: &[(usize, usize)],
         settings: DefaultSettings<f64>,
+        active_set_prediction: bool,
     ) -> Self {
         let n = structure.variables;
         let m = structure.constraints();
@@ -267,6 +275,28 @@ impl QpSubproblem {
             terms.push((bl0 + r, j, Term::Constant(-1.0)));
         }
         let a_plain = AssembledMatrix::new(rows, n, &terms);
+        let active_set = active_set_prediction.then(|| {
+            let mut pairs: Vec<(usize, usize)> = (0..m)
+                .filter(|&i| up_row[i] != usize::MAX && lo_row[i] != usize::MAX)
+                .map(|i| (up_row[i], lo_row[i]))
+                .collect();
+            let mut fixed_pairs = Vec::new();
+            let mut lower_row_of = vec![usize::MAX; n];
+            for (r, &j) in bound_lower_rows.iter().enumerate() {
+                lower_row_of[j] = bl0 + r;
+            }
+            for (r, &j) in bound_upper_rows.iter().enumerate() {
+                if lower_row_of[j] != usize::MAX {
+                    let pair = (bu0 + r, lower_row_of[j]);
+                    if structure.variable_lower[j] == structure.variable_upper[j] {
+                        fixed_pairs.push(pair);
+                    } else {
+                        pairs.push(pair);
+                    }
+                }
+            }
+            ActiveSetKkt::new(&hessian_layout, &a_plain.layout, ne, &pairs, &fixed_pairs)
+        });
         // elastic: slack columns n + i (p_i) and n + m + i (q_i), rows `rows + ...`
         for i in 0..m {
             let (p, q) = (n + i, n + m + i);
@@ -307,6 +337,7 @@ impl QpSubproblem {
             solvers: std::array::from_fn(|_| (0..attempts.len()).map(|_| None).collect()),
             attempts,
             settings,
+            active_set,
         }
     }
 
@@ -377,6 +408,26 @@ impl QpSubproblem {
     /// with each retry of the ladder in turn (refinement, then each of
     /// [`RELAXED_TOLERANCES`]); a failure message names every attempt.
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
+        if let (QpKind::Plain, Some(kkt)) = (kind, self.active_set.as_mut()) {
+            if let Some(p) = kkt.solve(
+                &self.hessian_values,
+                &self.a_plain.values,
+                &self.q_plain,
+                &self.b_plain,
+            ) {
+                let (multipliers, bound_multipliers) = self.crate_multipliers(&p.z);
+                return QpOutcome::Solved(QpSolution {
+                    step: p.step,
+                    multipliers,
+                    bound_multipliers,
+                    elastic_slack: 0.0,
+                    iterations: 0,
+                    reduced_accuracy: false,
+                    retry: None,
+                    predicted: true,
+                });
+            }
+        }
         let mut failures = match self.solve_at(kind, 0) {
             QpOutcome::Failed(e) => e,
             other => return other,
@@ -495,6 +546,32 @@ impl QpSubproblem {
         if x.iter().chain(z.iter()).any(|v| !v.is_finite()) {
             return QpOutcome::Failed("Clarabel returned a non-finite solution".into());
         }
+        if let (QpKind::Plain, Some(kkt)) = (kind, self.active_set.as_mut()) {
+            kkt.predict(&z, &solver.solution.s);
+        }
+        let iterations = solver.solution.iterations;
+        let step = x[..n].to_vec();
+        let elastic_slack = match kind {
+            QpKind::Plain => 0.0,
+            QpKind::Elastic(_) => x[n..].iter().map(|v| v.max(0.0)).sum(),
+        };
+        let (multipliers, bound_multipliers) = self.crate_multipliers(&z);
+        QpOutcome::Solved(QpSolution {
+            step,
+            multipliers,
+            bound_multipliers,
+            elastic_slack,
+            iterations,
+            reduced_accuracy,
+            retry: None,
+            predicted: false,
+        })
+    }
+
+    /// Constraint and bound multipliers in the crate's sign convention from Clarabel's z
+    /// (the plain QP's rows first; an elastic QP's slack rows are ignored).
+    fn crate_multipliers(&self, z: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (n, m) = (self.n, self.m);
         let mut multipliers = vec![0.0; m];
         let mut bound_multipliers = vec![0.0; n];
         let mut r = 0;
@@ -518,18 +595,6 @@ impl QpSubproblem {
             bound_multipliers[j] -= z[r];
             r += 1;
         }
-        let elastic_slack = match kind {
-            QpKind::Plain => 0.0,
-            QpKind::Elastic(_) => x[n..].iter().map(|v| v.max(0.0)).sum(),
-        };
-        QpOutcome::Solved(QpSolution {
-            step: x[..n].to_vec(),
-            multipliers,
-            bound_multipliers,
-            elastic_slack,
-            iterations: solver.solution.iterations,
-            reduced_accuracy,
-            retry: None,
-        })
+        (multipliers, bound_multipliers)
     }
 }

@@ -75,6 +75,9 @@ pub struct IterationRecord {
     pub second_order_correction: bool,
     /// The step came from the elastic QP.
     pub elastic: bool,
+    /// The step's QP was solved on the active set predicted from the previous QP (one KKT
+    /// factorization instead of Clarabel's iterations).
+    pub predicted_active_set: bool,
 }
 
 /// Wall-clock time split in seconds.

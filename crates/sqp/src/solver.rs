@@ -189,7 +189,7 @@ impl<'a> Run<'a> {
             Some(b) => b.pattern(),
             None => entries,
         };
-        let qp = QpSubproblem::new(st, &entries, settings);
+        let qp = QpSubproblem::new(st, &entries, settings, opt.qp_active_set_prediction);
         let layout = &qp.hessian_layout;
         // the user's Hessian pattern is part of the QP layout only in exact mode
         let hessian_position = if bfgs.is_none() {
@@ -461,6 +461,7 @@ impl<'a> Run<'a> {
                 QpOutcome::Solved(s) => format!(
                     "       QP {kind:?}: {} in {} iterations, |d| = {:.3e}, elastic slack = {:.3e}",
                     match s.retry {
+                        None if s.predicted => "solved on the predicted active set".to_string(),
                         Some(attempt) => format!("solved {}", attempt.label()),
                         None if s.reduced_accuracy => "almost solved".to_string(),
                         None => "solved".to_string(),
@@ -978,6 +979,7 @@ impl<'a> Run<'a> {
                 regularization: report.regularization + shift,
                 second_order_correction: step.second_order_correction,
                 elastic: sol.elastic_slack > 0.0 || matches!(step.kind, QpKind::Elastic(_)),
+                predicted_active_set: sol.predicted,
                 ..IterationRecord::default()
             };
             iteration += 1;

@@ -157,6 +157,34 @@ fn hock_schittkowski_without_qp_refinement() {
     }
 }
 
+/// With every QP solved by Clarabel's interior-point method (no active-set prediction) the
+/// published optima are reached too, and the default solves (prediction on) reach them in
+/// no more iterations on any problem (the predicted QP solutions are the same QP solutions,
+/// to the QP tolerances; measured: the same counts on all 19).
+#[test]
+fn hock_schittkowski_without_active_set_prediction() {
+    let off = run_set_with(&SqpOptions {
+        qp_active_set_prediction: false,
+        ..SqpOptions::default()
+    });
+    let on = run_set_with(&SqpOptions::default());
+    assert!(off.len() >= 15);
+    assert_eq!(on.len(), off.len());
+    let predicted: usize = on
+        .iter()
+        .map(|(_, r)| r.history.iter().filter(|h| h.predicted_active_set).count())
+        .sum();
+    assert!(predicted > 0, "no QP was solved on a predicted active set");
+    for ((name, a), (_, b)) in on.iter().zip(&off) {
+        assert!(
+            a.iterations <= b.iterations,
+            "{name}: {} iterations with prediction, {} without",
+            a.iterations,
+            b.iterations
+        );
+    }
+}
+
 /// The l1 merit penalty never decreases along a solve (it used to be divided by 10 when far
 /// above the required value, which let HS27 with BFGS take 40 iterations instead of 27).
 #[test]

@@ -1,0 +1,505 @@
+//! The QP solved on a predicted active set: one sparse LDL' factorization of the KKT system
+//! of the constraints active at the previous QP's solution, checked for optimality.
+//!
+//! Near a solution the active set of the QP subproblems stops changing, and each QP is then
+//! the equality-constrained QP
+//!
+//! ```text
+//! [ P  A_W' ] [ d   ]   [ -q  ]
+//! [ A_W  0  ] [ z_W ] = [ b_W ],    z_r = 0 for rows r outside W
+//! ```
+//!
+//! (Clarabel's form: `A d + s = b`, `s` in the zero cone for equality rows and in the
+//! nonnegative cone for the others, `P d + q + A'z = 0`). It is factorized with Clarabel's
+//! QDLDL (the same LDL' that Clarabel's interior-point iterations use, static regularization
+//! `delta`, then iterative refinement on the unregularized system). The solution is accepted
+//! only if it is a KKT point of the whole QP: the refined residual is small, every row outside
+//! W is satisfied and every inequality multiplier in W is nonnegative. Since P is positive
+//! semidefinite (the convexified Hessian), a KKT point is a minimizer, so the step is the
+//! QP's solution; otherwise Clarabel solves the QP from scratch.
+//!
+//! The rows outside W keep their place in the KKT matrix with zero coefficients and the
+//! diagonal -1 (so `z_r = 0`), which keeps the sparsity pattern, and so QDLDL's ordering and
+//! symbolic factorization, the same for every working set.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+
+use crate::csc_layout::CscLayout;
+
+/// Static regularization of the factorized KKT matrix (primal +delta, dual -delta), removed
+/// by iterative refinement.
+const STATIC_REGULARIZATION: f64 = 1e-8;
+/// Iterative refinement steps at most.
+const REFINEMENT_STEPS: usize = 10;
+/// Relative tolerance of the refined KKT residual, of the constraint rows outside the working
+/// set and of the sign of the working set's inequality multipliers.
+const PREDICTION_TOLERANCE: f64 = 1e-10;
+
+/// Working-set revisions (factorizations) per QP at most before Clarabel takes over.
+const WORKING_SET_ROUNDS: usize = 3;
+
+/// QPs sent to Clarabel without a try after `failures` consecutive failed predictions:
+/// none after up to three, then 1, 2 and at most 3 (a degenerate active set, as on
+/// Goddard's burnout arc, fails every time; a try costs about as much as three or four of
+/// Clarabel's iterations, a success saves 10-40).
+fn skipped_after(failures: usize) -> usize {
+    failures.saturating_sub(3).min(3)
+}
+
+/// One solve on a working set.
+enum Round {
+    /// A KKT point of the whole QP.
+    Solved(PredictedSolution),
+    /// Not one; the next working set to try.
+    Revise(Vec<bool>),
+    /// The factorization or the refinement failed.
+    Failed,
+}
+
+/// The working set and the KKT factorization for one QP layout.
+pub(crate) struct ActiveSetKkt {
+    n: usize,
+    rows: usize,
+    /// Rows `0..equalities` are equality rows (always in the working set).
+    equalities: usize,
+    /// KKT matrix (upper triangle) pattern and unregularized values.
+    layout: CscLayout,
+    values: Vec<f64>,
+    regularized: Vec<f64>,
+    /// KKT position of each Hessian value (Hessian layout order).
+    hessian_position: Vec<usize>,
+    /// KKT position of each A value (A's layout order), its row and its column.
+    a_position: Vec<usize>,
+    a_row: Vec<usize>,
+    a_column: Vec<usize>,
+    /// KKT positions of the diagonal: primal (n), then dual (rows).
+    diagonal_position: Vec<usize>,
+    /// The other row of the same variable's bounds or the same constraint's range.
+    partner: Vec<Option<usize>>,
+    /// Upper bound rows of variables fixed by equal bounds: in the working set as equalities
+    /// (multiplier of either sign); their lower rows never are.
+    fixed_upper: Vec<bool>,
+    fixed_lower: Vec<bool>,
+    /// The predicted working set (per row), if a QP has been solved.
+    working: Option<Vec<bool>>,
+    /// Consecutive QPs the prediction failed on, and the QPs still to skip before the next
+    /// try ([`skipped_after`]).
+    failures: usize,
+    skip: usize,
+    /// 0..nnz: every KKT value is updated before a refactorization.
+    all_positions: Vec<usize>,
+    factor: Option<QDLDLFactorisation<f64>>,
+}
+
+/// A QP solution found on the working set: step and multipliers in Clarabel's convention.
+pub(crate) struct PredictedSolution {
+    pub step: Vec<f64>,
+    pub z: Vec<f64>,
+}
+
+impl ActiveSetKkt {
+    /// Builds the KKT pattern from the Hessian layout (upper triangle with diagonal, n x n),
+    /// the constraint matrix layout (rows x n), the number of leading equality rows, the
+    /// pairs of rows on the two sides of one variable or constraint, and the rows of
+    /// variables fixed by equal bounds.
+    pub fn new(
+        hessian: &CscLayout,
+        a: &CscLayout,
+        equalities: usize,
+        pairs: &[(usize, usize)],
+        fixed_pairs: &[(usize, usize)],
+    ) -> Self {
+        let (n, rows) = (hessian.cols, a.rows);
+        let mut row_entries: Vec<Vec<(usize, usize)>> = vec![Vec::new(); rows];
+        for j in 0..n {
+            for p in a.colptr[j]..a.colptr[j + 1] {
+                row_entries[a.rowval[p]].push((j, p));
+            }
+        }
+        let dim = n + rows;
+        let mut colptr = Vec::with_capacity(dim + 1);
+        let mut rowval = Vec::new();
+        let mut hessian_position = vec![0; hessian.nnz()];
+        let mut a_position = vec![0; a.nnz()];
+        let mut a_row = vec![0; a.nnz()];
+        let mut a_column = vec![0; a.nnz()];
+        let mut diagonal_position = vec![usize::MAX; dim];
+        colptr.push(0);
+        for (c, range) in hessian.colptr.windows(2).enumerate() {
+            let (start, end) = (range[0], range[1]);
+            for (position, &r) in hessian_position[start..end]
+                .iter_mut()
+                .zip(&hessian.rowval[start..end])
+            {
+                if r == c {
+                    diagonal_position[c] = rowval.len();
+                }
+                *position = rowval.len();
+                rowval.push(r);
+            }
+            colptr.push(rowval.len());
+        }
+        for (r, entries) in row_entries.iter().enumerate() {
+            for &(j, p) in entries {
+                a_position[p] = rowval.len();
+                a_row[p] = r;
+                a_column[p] = j;
+                rowval.push(j);
+            }
+            diagonal_position[n + r] = rowval.len();
+            rowval.push(n + r);
+            colptr.push(rowval.len());
+        }
+        let nnz = rowval.len();
+        let layout = CscLayout {
+            rows: dim,
+            cols: dim,
+            colptr,
+            rowval,
+        };
+        let mut partner = vec![None; rows];
+        for &(u, l) in pairs {
+            partner[u] = Some(l);
+            partner[l] = Some(u);
+        }
+        let mut fixed_upper = vec![false; rows];
+        let mut fixed_lower = vec![false; rows];
+        for &(u, l) in fixed_pairs {
+            fixed_upper[u] = true;
+            fixed_lower[l] = true;
+        }
+        Self {
+            n,
+            rows,
+            equalities,
+            layout,
+            values: vec![0.0; nnz],
+            regularized: vec![0.0; nnz],
+            hessian_position,
+            a_position,
+            a_row,
+            a_column,
+            diagonal_position,
+            partner,
+            fixed_upper,
+            fixed_lower,
+            working: None,
+            failures: 0,
+            skip: 0,
+            all_positions: (0..nnz).collect(),
+            factor: None,
+        }
+    }
+
+    /// Predicts the working set from a QP solution: the equality rows, and each inequality
+    /// row whose multiplier exceeds its slack (of two rows on one variable or constraint, the
+    /// one with the larger multiplier; of a fixed variable, its upper row).
+    pub fn predict(&mut self, z: &[f64], s: &[f64]) {
+        let mut working: Vec<bool> = (0..self.rows)
+            .map(|r| {
+                r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && z[r] > s[r])
+            })
+            .collect();
+        for r in 0..self.rows {
+            if let Some(o) = self.partner[r] {
+                if working[r] && working[o] && !self.fixed_upper[r] && !self.fixed_upper[o] {
+                    let drop = if z[r] >= z[o] { o } else { r };
+                    working[drop] = false;
+                }
+            }
+        }
+        self.working = Some(working);
+    }
+
+    /// Solves the QP `min 1/2 d'Pd + q'd, A d + s = b` on the working set, revising it up
+    /// to [`WORKING_SET_ROUNDS`] times (rows with a negative multiplier leave, violated rows
+    /// enter, as in a primal-dual active-set method); `None` if there is no working set, a
+    /// factorization or refinement fails, or no round ends at a KKT point of the whole QP.
+    pub fn solve(
+        &mut self,
+        hessian: &[f64],
+        a: &[f64],
+        q: &[f64],
+        b: &[f64],
+    ) -> Option<PredictedSolution> {
+        if self.skip > 0 {
+            self.skip -= 1;
+            return None;
+        }
+        let mut working = self.working.take()?;
+        let mut result = None;
+        for _ in 0..WORKING_SET_ROUNDS {
+            match self.solve_on(&working, hessian, a, q, b) {
+                Round::Solved(s) => {
+                    result = Some(s);
+                    break;
+                }
+                Round::Revise(w) => working = w,
+                Round::Failed => break,
+            }
+        }
+        self.working = Some(working);
+        if result.is_some() {
+            self.failures = 0;
+        } else {
+            self.failures += 1;
+            self.skip = skipped_after(self.failures);
+        }
+        result
+    }
+
+    fn solve_on(
+        &mut self,
+        working: &[bool],
+        hessian: &[f64],
+        a: &[f64],
+        q: &[f64],
+        b: &[f64],
+    ) -> Round {
+        let (n, rows) = (self.n, self.rows);
+        self.values.fill(0.0);
+        for (&p, &v) in self.hessian_position.iter().zip(hessian) {
+            self.values[p] = v;
+        }
+        for ((&p, &r), &v) in self.a_position.iter().zip(&self.a_row).zip(a) {
+            if working[r] {
+                self.values[p] = v;
+            }
+        }
+        for (&p, _) in self.diagonal_position[n..]
+            .iter()
+            .zip(working)
+            .filter(|(_, &w)| !w)
+        {
+            self.values[p] = -1.0;
+        }
+        self.regularized.copy_from_slice(&self.values);
+        for (i, &p) in self.diagonal_position.iter().enumerate() {
+            let sign = if i < n { 1.0 } else { -1.0 };
+            self.regularized[p] += sign * STATIC_REGULARIZATION;
+        }
+        if !self.factorize() {
+            return Round::Failed;
+        }
+        let mut rhs = vec![0.0; n + rows];
+        for (r, v) in rhs[..n].iter_mut().zip(q) {
+            *r = -v;
+        }
+        for ((r, &w), &br) in rhs[n..].iter_mut().zip(working).zip(b) {
+            if w {
+                *r = br;
+            }
+        }
+        let Some(mut solution) = self.refined_solve(&rhs) else {
+            return Round::Failed;
+        };
+        let (step, z) = solution.split_at_mut(n);
+        match self.revision(working, step, z, a, b) {
+            Some(w) => Round::Revise(w),
+            None => {
+                for (zr, &fixed) in z.iter_mut().zip(&self.fixed_upper).skip(self.equalities) {
+                    if !fixed {
+                        *zr = zr.max(0.0);
+                    }
+                }
+                let z = z.to_vec();
+                solution.truncate(n);
+                Round::Solved(PredictedSolution { step: solution, z })
+            }
+        }
+    }
+
+    /// Numeric factorization of the regularized matrix (symbolic on first use); false on a
+    /// zero pivot or a pivot of the wrong sign (QDLDL's dynamic regularization was needed).
+    fn factorize(&mut self) -> bool {
+        match &mut self.factor {
+            Some(f) => {
+                f.update_values(&self.all_positions, &self.regularized);
+                if f.refactor().is_err() {
+                    return false;
+                }
+            }
+            None => {
+                let k = CscMatrix::new(
+                    self.layout.rows,
+                    self.layout.cols,
+                    self.layout.colptr.clone(),
+                    self.layout.rowval.clone(),
+                    self.regularized.clone(),
+                );
+                let mut signs = vec![1i8; self.n];
+                signs.extend(std::iter::repeat_n(-1i8, self.rows));
+                let settings = QDLDLSettings {
+                    Dsigns: Some(signs),
+                    ..QDLDLSettings::default()
+                };
+                match QDLDLFactorisation::new(&k, Some(settings)) {
+                    Ok(f) => self.factor = Some(f),
+                    Err(_) => return false,
+                }
+            }
+        }
+        self.factor
+            .as_ref()
+            .is_some_and(|f| f.regularize_count() == 0)
+    }
+
+    /// Solves K x = rhs with the regularized factors and iterative refinement against the
+    /// unregularized K; `None` if the residual does not reach the tolerance.
+    fn refined_solve(&mut self, rhs: &[f64]) -> Option<Vec<f64>> {
+        let factor = self.factor.as_mut()?;
+        let scale = 1.0 + rhs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let mut x = rhs.to_vec();
+        factor.solve(&mut x);
+        let mut residual = vec![0.0; rhs.len()];
+        let mut previous = f64::INFINITY;
+        for step in 0..=REFINEMENT_STEPS {
+            residual.copy_from_slice(rhs);
+            symmetric_multiply_subtract(&self.layout, &self.values, &x, &mut residual);
+            let norm = residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm <= 1e-3 * PREDICTION_TOLERANCE * scale {
+                return Some(x);
+            }
+            // stalled (a singular KKT matrix) or out of steps: accept only at the tolerance
+            if step == REFINEMENT_STEPS || norm > 0.5 * previous {
+                return (norm <= PREDICTION_TOLERANCE * scale).then_some(x);
+            }
+            previous = norm;
+            factor.solve(&mut residual);
+            for (xi, ri) in x.iter_mut().zip(&residual) {
+                *xi += ri;
+            }
+        }
+        None
+    }
+
+    /// `None` if every row outside the working set holds (A d <= b) and every inequality
+    /// multiplier in it is nonnegative, to the tolerance; otherwise the revised working set:
+    /// without the rows of negative multipliers, with the violated rows (in place of their
+    /// partners).
+    fn revision(
+        &self,
+        working: &[bool],
+        step: &[f64],
+        z: &[f64],
+        a: &[f64],
+        b: &[f64],
+    ) -> Option<Vec<bool>> {
+        let mut ad = vec![0.0; self.rows];
+        for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
+            ad[r] += v * step[j];
+        }
+        let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
+        let mut revised = working.to_vec();
+        let mut changed = false;
+        for r in self.equalities..self.rows {
+            if self.fixed_upper[r] || self.fixed_lower[r] {
+                continue;
+            }
+            if working[r] && z[r] < -PREDICTION_TOLERANCE * zmax {
+                revised[r] = false;
+                changed = true;
+            } else if !working[r] && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs()) {
+                revised[r] = true;
+                if let Some(o) = self.partner[r] {
+                    revised[o] = false;
+                }
+                changed = true;
+            }
+        }
+        changed.then_some(revised)
+    }
+}
+
+/// residual -= K x for a symmetric K stored as its upper triangle.
+fn symmetric_multiply_subtract(k: &CscLayout, values: &[f64], x: &[f64], residual: &mut [f64]) {
+    for (c, range) in k.colptr.windows(2).enumerate() {
+        let (start, end) = (range[0], range[1]);
+        for (&r, &v) in k.rowval[start..end].iter().zip(&values[start..end]) {
+            residual[r] -= v * x[c];
+            if r != c {
+                residual[c] -= v * x[r];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// min 1/2 (d1^2 + d2^2 + d3^2) + q'd, q = (-1, -2, 0), subject to
+    /// row 0: d1 + d2 + d3 = 1 (equality), row 1: d2 <= 0.25, row 2: -d2 <= 10 (the two sides
+    /// of one variable's bounds), row 3: d1 <= 5.
+    /// Solution: d2 = 0.25 (row 1 active), d1 = d3 + 1 (stationarity in d1 and d3 with the
+    /// equality multiplier), d1 + d3 = 0.75, so d1 = 0.875, d3 = -0.125; equality multiplier
+    /// z0 = -d3 = 0.125, row 1: d2 - 2 + z0 + z1 = 0 -> z1 = 1.625.
+    fn example() -> (ActiveSetKkt, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (hessian, _) = CscLayout::from_entries(3, 3, &[(0, 0), (1, 1), (2, 2)]);
+        let a_entries = [(0, 0), (0, 1), (0, 2), (1, 1), (2, 1), (3, 0)];
+        let (a, pos) = CscLayout::from_entries(4, 3, &a_entries);
+        let mut a_values = vec![0.0; a.nnz()];
+        for (&p, v) in pos.iter().zip([1.0, 1.0, 1.0, 1.0, -1.0, 1.0]) {
+            a_values[p] = v;
+        }
+        let kkt = ActiveSetKkt::new(&hessian, &a, 1, &[(1, 2)], &[]);
+        let p_values = vec![1.0; 3];
+        let q = vec![-1.0, -2.0, 0.0];
+        let b = vec![1.0, 0.25, 10.0, 5.0];
+        (kkt, p_values, a_values, q, b)
+    }
+
+    const SOLUTION: [f64; 3] = [0.875, 0.25, -0.125];
+
+    #[test]
+    fn exact_solution_on_the_right_working_set() {
+        let (mut kkt, p, a, q, b) = example();
+        assert!(kkt.solve(&p, &a, &q, &b).is_none(), "no working set yet");
+        // as from an interior-point solution: row 1's multiplier above its slack
+        kkt.predict(&[0.125, 1.625, 1e-9, 1e-9], &[0.0, 1e-9, 10.25, 4.1]);
+        let s = kkt.solve(&p, &a, &q, &b).expect("the prediction is right");
+        for (d, e) in s.step.iter().zip(SOLUTION) {
+            assert!((d - e).abs() < 1e-12, "{:?}", s.step);
+        }
+        for (z, e) in s.z.iter().zip([0.125, 1.625, 0.0, 0.0]) {
+            assert!((z - e).abs() < 1e-12, "{:?}", s.z);
+        }
+    }
+
+    #[test]
+    fn wrong_working_set_is_revised() {
+        let (mut kkt, p, a, q, b) = example();
+        // predicted: row 3 active, row 1 not (both wrong); the unconstrained minimizer on
+        // the equality has d2 = 1 > 0.25 and d1's multiplier negative, so one revision
+        // drops row 3 and adds row 1
+        kkt.predict(&[0.0, 0.0, 0.0, 1.0], &[0.0, 1.0, 1.0, 0.0]);
+        let s = kkt
+            .solve(&p, &a, &q, &b)
+            .expect("revised within the rounds");
+        for (d, e) in s.step.iter().zip(SOLUTION) {
+            assert!((d - e).abs() < 1e-12, "{:?}", s.step);
+        }
+    }
+
+    #[test]
+    fn of_two_sides_only_the_larger_multiplier_enters() {
+        let (mut kkt, p, a, q, b) = example();
+        kkt.predict(&[0.1, 2.0, 1.0, 0.0], &[0.0, 0.0, 0.0, 1.0]);
+        let w = kkt.working.clone().unwrap();
+        assert_eq!(w, vec![true, true, false, false]);
+        assert!(kkt.solve(&p, &a, &q, &b).is_some());
+    }
+
+    #[test]
+    fn singular_kkt_is_refused() {
+        // P = 0 and no active rows besides the equality: the KKT matrix is singular (d3 - d1
+        // direction is free), no prediction is accepted
+        let (mut kkt, _, a, q, b) = example();
+        kkt.predict(&[0.0; 4], &[0.0, 1.0, 1.0, 1.0]);
+        assert!(kkt.solve(&[0.0; 3], &a, &q, &b).is_none());
+    }
+}

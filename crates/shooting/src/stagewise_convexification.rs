@@ -20,9 +20,11 @@
 //! The added terms telescope along the dynamics, so where every `R` is already positive
 //! definite and the continuity rows are satisfied (as at a solution, and after full steps up
 //! to second-order terms) the convex QP has exactly the solution of the exact-Hessian QP (full
-//! Newton steps survive; a continuity residual b_k would need the linear term
-//! `-2 b_k' P_{k+1} (A_k x_k + B_k u_k)` in the gradient, which a Hessian-only change cannot
-//! give). States fixed by equal bounds (terminal conditions) get extra curvature, which
+//! Newton steps survive). With a continuity residual `b_k` (the QP rows
+//! `x_{k+1} = A_k x_k + B_k u_k + b_k`) the moved curvature leaves `-b_k' P_{k+1} x_{k+1}` on
+//! the feasible set; `gradient_correction` adds `P_{k+1} b_k` to the gradient to cancel it,
+//! and `recover_multipliers` adds `P_{k+1} (dx_{k+1} - b_k)` to the multipliers of the rows
+//! continuing stage k + 1, which gives the exact QP's multipliers (docs/shooting.md). States fixed by equal bounds (terminal conditions) get extra curvature, which
 //! leaves the QP solution unchanged but lets the recursion see that directions violating
 //! them are not free. Stage 0 keeps the PSD part of `P_0` (it only acts on the initial-state
 //! directions, fixed in most problems).
@@ -98,6 +100,14 @@ pub struct StagewiseConvexification {
     stages: Vec<Stage>,
     /// Continuity rows of each interval (nx rows).
     continuity_rows: Vec<Vec<usize>>,
+    /// Per interval k: the constraint row that continues each state of stage k + 1 (its
+    /// continuity row, or the chain row of a chained copy; `None` for a piecewise-linear
+    /// node control, which is stage k's control itself). Every such row reads
+    /// `x_{k+1} = [A_k B_k] (x_k, u_k) + c0` in the QP.
+    dynamics_rows: Vec<Vec<Option<usize>>>,
+    /// Per interval k: the cost-to-go Hessian `P_{k+1}` the last convexification moved onto
+    /// stage k (empty before the first).
+    cost_to_go: Vec<DMatrix<f64>>,
     /// Position of each (row, variable) Jacobian entry in the user's pattern order.
     jacobian_position: HashMap<(usize, usize), usize>,
     /// Position of each (row, col) upper-triangle Hessian entry in the QP pattern.
@@ -126,8 +136,25 @@ impl StagewiseConvexification {
         stage_chained: Vec<Vec<usize>>,
         stage_controls: Vec<Vec<usize>>,
         continuity_rows: Vec<Vec<usize>>,
+        chain_rows: Vec<Vec<usize>>,
         jacobian_pattern: &[(usize, usize)],
     ) -> Self {
+        let dynamics_rows = (0..continuity_rows.len())
+            .map(|k| {
+                let next = &stage_states[k + 1];
+                let chained_next = &stage_chained[k + 1];
+                (0..next.len())
+                    .map(|i| {
+                        if i < continuity_rows[k].len() {
+                            Some(continuity_rows[k][i])
+                        } else {
+                            let c = chained_next.iter().position(|&v| v == next[i])?;
+                            chain_rows.get(k).and_then(|rows| rows.get(c)).copied()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         let stages = stage_states
             .into_iter()
             .zip(stage_chained)
@@ -154,6 +181,8 @@ impl StagewiseConvexification {
             active_set_recursion: true,
             stages,
             continuity_rows,
+            dynamics_rows,
+            cost_to_go: Vec::new(),
             jacobian_position,
             hessian_position: HashMap::new(),
             owned: Vec::new(),
@@ -474,12 +503,13 @@ impl StagewiseConvexification {
         input: &ConvexificationInput<'_>,
         hessian_values: &[f64],
         carried_floor: Option<f64>,
-    ) -> (Vec<DMatrix<f64>>, ConvexificationReport) {
+    ) -> (Vec<DMatrix<f64>>, Vec<DMatrix<f64>>, ConvexificationReport) {
         let carry = carried_floor.is_some();
         let floor = carried_floor.map_or(self.floor, |f| f.max(self.floor));
         let n = self.stages.len() - 1;
         let mut report = ConvexificationReport::default();
         let mut convexified = vec![DMatrix::zeros(0, 0); n + 1];
+        let mut cost_to_go = vec![DMatrix::zeros(0, 0); n];
         // P_N = H_N; the terminal stage keeps H_N - P_N = 0.
         let mut p = self.stage_matrix_with(carry, n, hessian_values);
         convexified[n] = DMatrix::zeros(p.nrows(), p.ncols());
@@ -502,10 +532,10 @@ impl StagewiseConvexification {
                 break;
             }
             convexified[k] = stage;
-            p = pk;
+            cost_to_go[k] = std::mem::replace(&mut p, pk);
             d = dk;
         }
-        (convexified, report)
+        (convexified, cost_to_go, report)
     }
 }
 
@@ -551,12 +581,12 @@ impl Convexification for StagewiseConvexification {
             self.assign_rows(input);
         }
         let plain = self.recursion(input, hessian_values, None);
-        let (convexified, report) = if self.active_set_recursion
-            && plain.1.modified_blocks > 0
+        let (convexified, cost_to_go, report) = if self.active_set_recursion
+            && plain.2.modified_blocks > 0
             && max_violation(input) < ACTIVE_SET_VIOLATION
         {
             let carried = self.recursion(input, hessian_values, Some(ACTIVE_SET_FLOOR));
-            if carried.1.modified_blocks == 0 {
+            if carried.2.modified_blocks == 0 {
                 carried
             } else {
                 plain
@@ -564,6 +594,7 @@ impl Convexification for StagewiseConvexification {
         } else {
             plain
         };
+        self.cost_to_go = cost_to_go;
         for owned in &self.owned {
             for &(_, _, p) in owned {
                 hessian_values[p] = 0.0;
@@ -576,6 +607,52 @@ impl Convexification for StagewiseConvexification {
             return Err("stage-wise convexification produced a non-finite Hessian".into());
         }
         Ok(report)
+    }
+
+    /// `P_{k+1} b_k` on the states of stage k + 1, with `b_k = c0` of the rows continuing
+    /// them: with `x_{k+1} = [A B] w_k + b_k` the moved curvature
+    /// `(A x + B u)' P (A x + B u) - x_{k+1}' P x_{k+1}` is `-2 b_k' P x_{k+1}` plus a constant
+    /// on the QP's feasible set, so this term makes the QP the exact-Hessian one there even
+    /// where the continuity rows are violated (module docs).
+    fn gradient_correction(&self, c0: &[f64], correction: &mut [f64]) {
+        for (k, p) in self.cost_to_go.iter().enumerate() {
+            let b = self.continuation_constants(k, c0);
+            if p.nrows() != b.len() || b.iter().all(|&v| v == 0.0) {
+                continue;
+            }
+            let pb = p * b;
+            for (&v, w) in self.stages[k + 1].states.iter().zip(pb.iter()) {
+                correction[v] += w;
+            }
+        }
+    }
+
+    /// Adds `P_{k+1} (d x_{k+1} - b_k)` to the multipliers of the rows continuing stage
+    /// k + 1's states: the gradient of the moved curvature on the QP's feasible set, which
+    /// lies in the span of those rows.
+    fn recover_multipliers(&self, c0: &[f64], step: &[f64], multipliers: &mut [f64]) {
+        for (k, p) in self.cost_to_go.iter().enumerate() {
+            let b = self.continuation_constants(k, c0);
+            if p.nrows() != b.len() {
+                continue;
+            }
+            let states = &self.stages[k + 1].states;
+            let dx = DVector::from_iterator(states.len(), states.iter().map(|&v| step[v]));
+            let y = p * (dx - b);
+            for (row, yi) in self.dynamics_rows[k].iter().zip(y.iter()) {
+                if let Some(r) = row {
+                    multipliers[*r] += yi;
+                }
+            }
+        }
+    }
+}
+
+impl StagewiseConvexification {
+    /// `b_k`: c0 of the rows continuing stage k + 1's states (0 for a node control).
+    fn continuation_constants(&self, k: usize, c0: &[f64]) -> DVector<f64> {
+        let rows = &self.dynamics_rows[k];
+        DVector::from_iterator(rows.len(), rows.iter().map(|r| r.map_or(0.0, |r| c0[r])))
     }
 }
 
@@ -754,6 +831,19 @@ mod tests {
 
     /// Runs the strategy on the test QP; returns (exact H, convexified H, report).
     fn convexify(qp: &TestQp) -> (DMatrix<f64>, DMatrix<f64>, ConvexificationReport) {
+        let (_, exact, convex, report) = convexify_keeping_strategy(qp);
+        (exact, convex, report)
+    }
+
+    /// As [`convexify`], also returning the strategy (with its cost-to-go matrices).
+    fn convexify_keeping_strategy(
+        qp: &TestQp,
+    ) -> (
+        StagewiseConvexification,
+        DMatrix<f64>,
+        DMatrix<f64>,
+        ConvexificationReport,
+    ) {
         let dense = dense_hessian(qp);
         let jacobian_pattern: Vec<(usize, usize)> =
             qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
@@ -769,6 +859,7 @@ mod tests {
             chained,
             qp.stage_controls.clone(),
             qp.continuity_rows.clone(),
+            Vec::new(),
             &jacobian_pattern,
         );
         let zeros = vec![0.0; qp.jacobian.len()];
@@ -782,7 +873,83 @@ mod tests {
             bound_multipliers: &[],
         };
         let (convex, report) = run_strategy(&mut strategy, qp, &dense, &point);
-        (dense, convex, report)
+        (strategy, dense, convex, report)
+    }
+
+    /// Solves min 1/2 d'Hd + g'd s.t. c0 + J d = 0 (the continuity rows), d[s_0] = (0.3,
+    /// -0.2) through the dense KKT system; returns d and the continuity multipliers lambda
+    /// (H d + g + J'lambda + (initial-state terms) = 0).
+    fn solve_kkt(
+        qp: &TestQp,
+        h: &DMatrix<f64>,
+        g: &DVector<f64>,
+        c0: &[f64],
+    ) -> (DVector<f64>, DVector<f64>) {
+        let (n, m) = (qp.n, c0.len());
+        let mut kkt = DMatrix::zeros(n + m + 2, n + m + 2);
+        kkt.view_mut((0, 0), (n, n)).copy_from(h);
+        for &(r, v, a) in &qp.jacobian {
+            kkt[(n + r, v)] = a;
+            kkt[(v, n + r)] = a;
+        }
+        for (i, v) in [0usize, 1].into_iter().enumerate() {
+            kkt[(n + m + i, v)] = 1.0;
+            kkt[(v, n + m + i)] = 1.0;
+        }
+        let mut rhs = DVector::zeros(n + m + 2);
+        for j in 0..n {
+            rhs[j] = -g[j];
+        }
+        for (r, c) in c0.iter().enumerate() {
+            rhs[n + r] = -c;
+        }
+        rhs[n + m] = 0.3;
+        rhs[n + m + 1] = -0.2;
+        let x = kkt.lu().solve(&rhs).expect("KKT matrix is regular");
+        (x.rows(0, n).into(), x.rows(n, m).into())
+    }
+
+    /// With continuity residuals (c0 != 0, as before any full step), the convexified QP with
+    /// the strategy's gradient correction has the exact-Hessian QP's step, and its recovered
+    /// multipliers are the exact QP's; without the correction the step differs.
+    #[test]
+    fn gradient_correction_and_recovered_multipliers_give_the_exact_qp() {
+        for linear in [false, true] {
+            let qp = test_qp(linear);
+            let (strategy, exact, convex, report) = convexify_keeping_strategy(&qp);
+            assert_eq!(report.modified_blocks, 0, "no stage needed regularization");
+            let mut seed = 2024;
+            let m = qp.continuity_rows.len() * 2;
+            let c0: Vec<f64> = (0..m).map(|_| 0.5 * noise(&mut seed)).collect();
+            let g = DVector::from_fn(qp.n, |_, _| noise(&mut seed));
+            let (d_exact, lambda_exact) = solve_kkt(&qp, &exact, &g, &c0);
+            let mut correction = vec![0.0; qp.n];
+            strategy.gradient_correction(&c0, &mut correction);
+            let corrected = &g + DVector::from_vec(correction);
+            let (d, mut lambda) = solve_kkt(&qp, &convex, &corrected, &c0);
+            let unrecovered = (&lambda - &lambda_exact).amax() / lambda_exact.amax();
+            assert!(
+                unrecovered > 1e-3,
+                "the convexified QP's own multipliers differ"
+            );
+            strategy.recover_multipliers(&c0, d.as_slice(), lambda.as_mut_slice());
+            let step_error = (&d - &d_exact).amax() / d_exact.amax();
+            let multiplier_error = (&lambda - &lambda_exact).amax() / lambda_exact.amax();
+            assert!(
+                step_error < 1e-10,
+                "linear {linear}: step error {step_error:e}"
+            );
+            assert!(
+                multiplier_error < 1e-10,
+                "linear {linear}: multiplier error {multiplier_error:e}"
+            );
+            let (d_plain, _) = solve_kkt(&qp, &convex, &g, &c0);
+            let plain_error = (&d_plain - &d_exact).amax() / d_exact.amax();
+            assert!(
+                plain_error > 1e-3,
+                "linear {linear}: without the correction the step should differ ({plain_error:e})"
+            );
+        }
     }
 
     fn check_same_solution(linear: bool) {
@@ -895,6 +1062,7 @@ mod tests {
                 vec![Vec::new(); qp.stage_states.len()],
                 qp.stage_controls.clone(),
                 qp.continuity_rows.clone(),
+                Vec::new(),
                 &jacobian_pattern,
             );
             strategy.active_set_recursion = active_set_recursion;

@@ -335,6 +335,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let rows = (0..l.intervals)
             .map(|k| l.continuity_rows(k).collect())
             .collect();
+        let chain_rows = (0..l.intervals)
+            .map(|k| l.chain_rows(k).collect())
+            .collect();
         let st = self.structure();
         let fixed: Vec<bool> = st
             .variable_lower
@@ -350,6 +353,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             chained,
             controls,
             rows,
+            chain_rows,
             &self.jacobian_pattern,
         )
     }

@@ -429,4 +429,26 @@ fn hypersensitive_problem() {
         "J = {}",
         sol.objective
     );
+    // no stage is regularized near the solution, so the QPs (with the convexification's
+    // linear-term correction and recovered multipliers) are the exact-Hessian QPs: Newton's
+    // method, whose KKT error falls quadratically (measured 5.3e-3, 6.5e-6, 2.1e-12 in 6
+    // iterations; with the convexified QP's own multipliers 2.9e-3, 8.0e-5, 5.4e-7 in 17,
+    // which fails here). CasADi + IPOPT takes 10 iterations on this transcription
+    // (docs/performance.md).
+    assert!(sol.iterations <= 10, "{} iterations", sol.iterations);
+    let e: Vec<f64> = sol
+        .sqp
+        .history
+        .iter()
+        .map(|h| h.constraint_violation.max(h.stationarity))
+        .collect();
+    let n = e.len();
+    assert!(n >= 4, "{e:?}");
+    for k in n - 2..n {
+        assert!(
+            e[k] <= 10.0 * e[k - 1] * e[k - 1],
+            "KKT errors not quadratic at the end: {:?}",
+            &e[n - 4..]
+        );
+    }
 }

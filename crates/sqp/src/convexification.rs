@@ -84,6 +84,24 @@ pub trait Convexification {
         input: &ConvexificationInput<'_>,
         hessian_values: &mut [f64],
     ) -> Result<ConvexificationReport, String>;
+
+    /// Adds to `correction` (length n, zeroed by the caller) the linear term that makes the
+    /// QP with the last convexified Hessian equal, on its feasible set, to the QP with the
+    /// exact Hessian, for the constraint constants `c0` the QP rows are built from
+    /// (`c_L <= c0 + J d <= c_U`). The solver uses it (and [`recover_multipliers`]) only
+    /// after a convexification that reported no modified block. Default: none.
+    ///
+    /// [`recover_multipliers`]: Convexification::recover_multipliers
+    fn gradient_correction(&self, c0: &[f64], correction: &mut [f64]) {
+        let _ = (c0, correction);
+    }
+
+    /// Turns the constraint multipliers of the convexified QP's solution `step` (built from
+    /// `c0`) into those of the exact-Hessian QP (where the two QPs have the same solution).
+    /// Default: unchanged.
+    fn recover_multipliers(&self, c0: &[f64], step: &[f64], multipliers: &mut [f64]) {
+        let _ = (c0, step, multipliers);
+    }
 }
 
 /// Per-block eigenvalue clipping: each block of the Hessian is eigen-decomposed

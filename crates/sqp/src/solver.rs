@@ -149,6 +149,13 @@ struct Run<'a> {
     user_hessian: Vec<f64>,
     /// Storage index of each diagonal entry of the QP Hessian.
     diagonal_positions: Vec<usize>,
+    /// The QP Hessian is the convexification's output with no block regularized (exact
+    /// mode, after `build_hessian`), so that with the convexification's linear-term
+    /// correction the QP is the exact-Hessian QP: its gradient gets the correction and its
+    /// multipliers are recovered (`Convexification::gradient_correction`, docs/sqp.md).
+    exact_qp: bool,
+    /// The constraint constants c0 the current QP was built from.
+    qp_constants: Vec<f64>,
 }
 
 impl<'a> Run<'a> {
@@ -239,7 +246,26 @@ impl<'a> Run<'a> {
             bfgs,
             user_hessian: vec![0.0; st.hessian_pattern.len()],
             diagonal_positions,
+            exact_qp: false,
+            qp_constants: Vec::new(),
         }
+    }
+
+    /// Sets the QP's gradient and right-hand sides from the linearization constants `c0`;
+    /// with an exact convexified Hessian the gradient gets the convexification's correction.
+    fn set_qp_linearization(&mut self, gradient: &[f64], c0: &[f64], x: &[f64]) {
+        if self.exact_qp {
+            let mut linear = vec![0.0; gradient.len()];
+            self.convexification.gradient_correction(c0, &mut linear);
+            for (l, g) in linear.iter_mut().zip(gradient) {
+                *l += g;
+            }
+            self.qp.set_linearization(self.st, &linear, c0, x);
+        } else {
+            self.qp.set_linearization(self.st, gradient, c0, x);
+        }
+        self.qp_constants.clear();
+        self.qp_constants.extend_from_slice(c0);
     }
 
     fn clamp(&self, x: &mut [f64]) {
@@ -327,6 +353,7 @@ impl<'a> Run<'a> {
         bound_multipliers: &[f64],
     ) -> Result<ConvexificationReport, (SqpStatus, String)> {
         let t = Instant::now();
+        self.exact_qp = false;
         let result = if let Some((bfgs, pos)) = &self.bfgs {
             self.qp.hessian_values.fill(0.0);
             for (v, &p) in bfgs.upper_values().zip(pos) {
@@ -387,7 +414,10 @@ impl<'a> Run<'a> {
                                     SqpStatus::QpFailed,
                                     format!("convexification produced Hessian entry {k} = {v}"),
                                 )),
-                                None => Ok(report),
+                                None => {
+                                    self.exact_qp = report.modified_blocks == 0;
+                                    Ok(report)
+                                }
                             })
                     }
                 }
@@ -416,8 +446,8 @@ impl<'a> Run<'a> {
             }
         }
         self.qp.set_jacobian(jacobian);
-        self.qp
-            .set_linearization(self.st, gradient, &point.constraints, &point.x);
+        self.exact_qp = false;
+        self.set_qp_linearization(gradient, &point.constraints, &point.x);
         self.timings.qp_setup += t.elapsed().as_secs_f64();
         if let QpOutcome::Solved(s) = self.solve_qp(QpKind::Plain) {
             lambda.copy_from_slice(&s.multipliers);
@@ -454,7 +484,14 @@ impl<'a> Run<'a> {
 
     fn solve_qp(&mut self, kind: QpKind) -> QpOutcome {
         let t = Instant::now();
-        let out = self.qp.solve(kind);
+        let mut out = self.qp.solve(kind);
+        if let (QpKind::Plain, true, QpOutcome::Solved(s)) = (kind, self.exact_qp, &mut out) {
+            self.convexification.recover_multipliers(
+                &self.qp_constants,
+                &s.step,
+                &mut s.multipliers,
+            );
+        }
         self.timings.qp_solve += t.elapsed().as_secs_f64();
         if self.log.enabled(2) {
             let text = match &out {
@@ -699,8 +736,7 @@ impl<'a> Run<'a> {
             }
             let t = Instant::now();
             self.qp.set_jacobian(&jacobian);
-            self.qp
-                .set_linearization(self.st, &gradient, &point.constraints, &point.x);
+            self.set_qp_linearization(&gradient, &point.constraints, &point.x);
             self.timings.qp_setup += t.elapsed().as_secs_f64();
 
             let violation = violation_l1(self.st, &point.constraints);
@@ -1121,11 +1157,10 @@ impl<'a> Run<'a> {
             c0[i] -= jacobian[k] * sol.step[j];
         }
         let ts = Instant::now();
-        self.qp.set_linearization(self.st, gradient, &c0, &point.x);
+        self.set_qp_linearization(gradient, &c0, &point.x);
         self.timings.qp_setup += ts.elapsed().as_secs_f64();
         let outcome = self.solve_qp(kind);
-        self.qp
-            .set_linearization(self.st, gradient, &point.constraints, &point.x);
+        self.set_qp_linearization(gradient, &point.constraints, &point.x);
         let QpOutcome::Solved(s) = outcome else {
             return (None, 0);
         };

@@ -114,6 +114,13 @@ pub struct StagewiseConvexification {
     hessian_position: HashMap<(usize, usize), usize>,
     /// Per stage: the Hessian entries it owns, as (local row, local col, position).
     owned: Vec<Vec<(usize, usize, usize)>>,
+    /// Per stage: every upper-triangle QP Hessian entry between two of its variables, as
+    /// (local row, local col, position); the convexified stage matrix is added there.
+    stage_entries: Vec<Vec<(usize, usize, usize)>>,
+    /// Per interval k: the continuity Jacobian entries of `[A_k B_k]` as (row i, stage k
+    /// variable j, Jacobian position), and the identity entries (i, j) of the copies.
+    dynamics_entries: Vec<Vec<(usize, usize, usize)>>,
+    dynamics_identity: Vec<Vec<(usize, usize)>>,
     /// Per stage: the constraint rows (other than continuity and chaining) whose variables
     /// all belong to the stage.
     stage_rows: Vec<Vec<StageRow>>,
@@ -175,7 +182,7 @@ impl StagewiseConvexification {
         for (k, &rc) in jacobian_pattern.iter().enumerate() {
             jacobian_position.entry(rc).or_insert(k);
         }
-        Self {
+        let mut strategy = Self {
             floor,
             fallback,
             active_set_recursion: true,
@@ -183,12 +190,47 @@ impl StagewiseConvexification {
             continuity_rows,
             dynamics_rows,
             cost_to_go: Vec::new(),
+            stage_entries: Vec::new(),
+            dynamics_entries: Vec::new(),
+            dynamics_identity: Vec::new(),
             jacobian_position,
             hessian_position: HashMap::new(),
             owned: Vec::new(),
             stage_rows: Vec::new(),
             owned_variables: Vec::new(),
+        };
+        strategy.index_dynamics();
+        strategy
+    }
+
+    /// Fills `dynamics_entries` and `dynamics_identity` (the pattern of each `[A_k B_k]`).
+    fn index_dynamics(&mut self) {
+        let intervals = self.continuity_rows.len();
+        let mut entries = vec![Vec::new(); intervals];
+        let mut identity = vec![Vec::new(); intervals];
+        for k in 0..intervals {
+            let (st, next) = (&self.stages[k], &self.stages[k + 1]);
+            let cols = self.stage_variables(k);
+            let nx = self.continuity_rows[k].len();
+            for (i, &r) in self.continuity_rows[k].iter().enumerate() {
+                for (j, &v) in cols.iter().enumerate() {
+                    if let Some(&p) = self.jacobian_position.get(&(r, v)) {
+                        entries[k].push((i, j, p));
+                    }
+                }
+            }
+            for (i, &v) in next.states.iter().enumerate().skip(nx) {
+                if let Some(c) = next.chained.iter().position(|&j| j == i) {
+                    if let Some(&t) = st.chained.get(c) {
+                        identity[k].push((i, t));
+                    }
+                } else if let Some(j) = cols.iter().position(|&c| c == v) {
+                    identity[k].push((i, j));
+                }
+            }
         }
+        self.dynamics_entries = entries;
+        self.dynamics_identity = identity;
     }
 
     /// All variables of stage k: states then controls.
@@ -282,16 +324,19 @@ impl StagewiseConvexification {
         rows
     }
 
-    /// Assigns every Hessian entry to the last stage holding both its variables.
+    /// Assigns every Hessian entry to the last stage holding both its variables, and lists
+    /// each stage's entries.
     fn assign_entries(&mut self) {
         let mut claimed = vec![false; self.hessian_position.len()];
         let mut owned = vec![Vec::new(); self.stages.len()];
+        let mut stage_entries = vec![Vec::new(); self.stages.len()];
         for k in (0..self.stages.len()).rev() {
             let vars = self.stage_variables(k);
             for a in 0..vars.len() {
                 for b in a..vars.len() {
                     let key = (vars[a].min(vars[b]), vars[a].max(vars[b]));
                     if let Some(&p) = self.hessian_position.get(&key) {
+                        stage_entries[k].push((a, b, p));
                         if !claimed[p] {
                             claimed[p] = true;
                             owned[k].push((a, b, p));
@@ -301,6 +346,7 @@ impl StagewiseConvexification {
             }
         }
         self.owned = owned;
+        self.stage_entries = stage_entries;
     }
 
     /// The stage-k Hessian block plus `FIXED_STATE_CURVATURE` (relative to the block's largest
@@ -332,14 +378,8 @@ impl StagewiseConvexification {
 
     /// Adds the symmetric stage matrix `m` of stage k into `h` (upper-triangle positions).
     fn add_stage(&self, k: usize, m: &DMatrix<f64>, h: &mut [f64]) {
-        let vars = self.stage_variables(k);
-        for a in 0..vars.len() {
-            for b in a..vars.len() {
-                let key = (vars[a].min(vars[b]), vars[a].max(vars[b]));
-                if let Some(&p) = self.hessian_position.get(&key) {
-                    h[p] += 0.5 * (m[(a, b)] + m[(b, a)]);
-                }
-            }
+        for &(a, b, p) in &self.stage_entries[k] {
+            h[p] += 0.5 * (m[(a, b)] + m[(b, a)]);
         }
     }
 
@@ -347,26 +387,13 @@ impl StagewiseConvexification {
     /// for s_{k+1}, identities for a control copied into the next state (piecewise-linear
     /// controls) and for the chained copies (`T_{k+1} = T_k`, `p_{k+1} = p_k`).
     fn dynamics_matrix(&self, k: usize, input: &ConvexificationInput<'_>) -> DMatrix<f64> {
-        let st = &self.stages[k];
-        let next = &self.stages[k + 1];
-        let cols = self.stage_variables(k);
-        let mut m = DMatrix::zeros(next.states.len(), cols.len());
-        let nx = self.continuity_rows[k].len();
-        for (i, &r) in self.continuity_rows[k].iter().enumerate() {
-            for (j, &v) in cols.iter().enumerate() {
-                if let Some(&p) = self.jacobian_position.get(&(r, v)) {
-                    m[(i, j)] = input.jacobian_values[p];
-                }
-            }
+        let (st, next) = (&self.stages[k], &self.stages[k + 1]);
+        let mut m = DMatrix::zeros(next.states.len(), st.states.len() + st.controls.len());
+        for &(i, j, p) in &self.dynamics_entries[k] {
+            m[(i, j)] = input.jacobian_values[p];
         }
-        for (i, &v) in next.states.iter().enumerate().skip(nx) {
-            if let Some(c) = next.chained.iter().position(|&j| j == i) {
-                if let Some(&t) = st.chained.get(c) {
-                    m[(i, t)] = 1.0;
-                }
-            } else if let Some(j) = cols.iter().position(|&c| c == v) {
-                m[(i, j)] = 1.0;
-            }
+        for &(i, j) in &self.dynamics_identity[k] {
+            m[(i, j)] = 1.0;
         }
         m
     }

@@ -133,7 +133,8 @@ impl StagewiseConvexification {
     /// states start with the nx states continued by `continuity_rows[k - 1]`; `stage_chained`
     /// gives the variables among them chained by equalities to the same position of the
     /// next stage (final-time and parameter copies); any other state must be a control
-    /// variable of stage k - 1 (a piecewise-linear node control).
+    /// variable of stage k - 1 (a piecewise-linear node control). `chain_rows[k]` holds the
+    /// equality rows of interval k's chained copies, in `stage_chained` order (empty: none).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         floor: f64,
@@ -146,22 +147,6 @@ impl StagewiseConvexification {
         chain_rows: Vec<Vec<usize>>,
         jacobian_pattern: &[(usize, usize)],
     ) -> Self {
-        let dynamics_rows = (0..continuity_rows.len())
-            .map(|k| {
-                let next = &stage_states[k + 1];
-                let chained_next = &stage_chained[k + 1];
-                (0..next.len())
-                    .map(|i| {
-                        if i < continuity_rows[k].len() {
-                            Some(continuity_rows[k][i])
-                        } else {
-                            let c = chained_next.iter().position(|&v| v == next[i])?;
-                            chain_rows.get(k).and_then(|rows| rows.get(c)).copied()
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
         let stages = stage_states
             .into_iter()
             .zip(stage_chained)
@@ -188,7 +173,7 @@ impl StagewiseConvexification {
             active_set_recursion: true,
             stages,
             continuity_rows,
-            dynamics_rows,
+            dynamics_rows: Vec::new(),
             cost_to_go: Vec::new(),
             stage_entries: Vec::new(),
             dynamics_entries: Vec::new(),
@@ -199,15 +184,18 @@ impl StagewiseConvexification {
             stage_rows: Vec::new(),
             owned_variables: Vec::new(),
         };
-        strategy.index_dynamics();
+        strategy.index_dynamics(&chain_rows);
         strategy
     }
 
-    /// Fills `dynamics_entries` and `dynamics_identity` (the pattern of each `[A_k B_k]`).
-    fn index_dynamics(&mut self) {
+    /// Fills `dynamics_entries` and `dynamics_identity` (the pattern of each `[A_k B_k]`)
+    /// and `dynamics_rows` (the row continuing each state of stage k + 1; `chain_rows[k]`:
+    /// the chain rows of interval k, in the order of the chained copies).
+    fn index_dynamics(&mut self, chain_rows: &[Vec<usize>]) {
         let intervals = self.continuity_rows.len();
         let mut entries = vec![Vec::new(); intervals];
         let mut identity = vec![Vec::new(); intervals];
+        let mut rows = vec![Vec::new(); intervals];
         for k in 0..intervals {
             let (st, next) = (&self.stages[k], &self.stages[k + 1]);
             let cols = self.stage_variables(k);
@@ -219,18 +207,29 @@ impl StagewiseConvexification {
                     }
                 }
             }
+            rows[k].extend(self.continuity_rows[k].iter().map(|&r| Some(r)));
             for (i, &v) in next.states.iter().enumerate().skip(nx) {
                 if let Some(c) = next.chained.iter().position(|&j| j == i) {
                     if let Some(&t) = st.chained.get(c) {
                         identity[k].push((i, t));
                     }
-                } else if let Some(j) = cols.iter().position(|&c| c == v) {
-                    identity[k].push((i, j));
+                    rows[k].push(chain_rows.get(k).and_then(|r| r.get(c)).copied());
+                } else {
+                    if let Some(j) = cols.iter().position(|&c| c == v) {
+                        identity[k].push((i, j));
+                    }
+                    rows[k].push(None);
                 }
             }
         }
         self.dynamics_entries = entries;
         self.dynamics_identity = identity;
+        self.dynamics_rows = rows;
+    }
+
+    /// Number of variables of stage k.
+    fn stage_len(&self, k: usize) -> usize {
+        self.stages[k].states.len() + self.stages[k].controls.len()
     }
 
     /// All variables of stage k: states then controls.
@@ -297,7 +296,7 @@ impl StagewiseConvexification {
     /// variables fixed by equal bounds, and controls held at a bound. (States held at a bound
     /// are left out: with them the SSTO minimum-time solve ran to the iteration limit.)
     fn local_constraints(&self, k: usize, input: &ConvexificationInput<'_>) -> Vec<DVector<f64>> {
-        let nz = self.stage_variables(k).len();
+        let nz = self.stage_len(k);
         let ns = self.stages[k].states.len();
         let mut rows = Vec::new();
         for (r, entries) in &self.stage_rows[k] {
@@ -367,7 +366,7 @@ impl StagewiseConvexification {
 
     /// The Hessian entries stage k owns, as a symmetric matrix in stage order.
     fn raw_stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
-        let n = self.stage_variables(k).len();
+        let n = self.stage_len(k);
         let mut m = DMatrix::zeros(n, n);
         for &(a, b, p) in &self.owned[k] {
             m[(a, b)] = h[p];
@@ -387,8 +386,8 @@ impl StagewiseConvexification {
     /// for s_{k+1}, identities for a control copied into the next state (piecewise-linear
     /// controls) and for the chained copies (`T_{k+1} = T_k`, `p_{k+1} = p_k`).
     fn dynamics_matrix(&self, k: usize, input: &ConvexificationInput<'_>) -> DMatrix<f64> {
-        let (st, next) = (&self.stages[k], &self.stages[k + 1]);
-        let mut m = DMatrix::zeros(next.states.len(), st.states.len() + st.controls.len());
+        let next = &self.stages[k + 1];
+        let mut m = DMatrix::zeros(next.states.len(), self.stage_len(k));
         for &(i, j, p) in &self.dynamics_entries[k] {
             m[(i, j)] = input.jacobian_values[p];
         }

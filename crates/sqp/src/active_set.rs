@@ -228,9 +228,10 @@ impl ActiveSetKkt {
             return None;
         }
         let mut working = self.working.take()?;
+        self.load_hessian(hessian);
         let mut result = None;
         for _ in 0..WORKING_SET_ROUNDS {
-            match self.solve_on(&working, hessian, a, q, b) {
+            match self.solve_on(&working, a, q, b) {
                 Round::Solved(s) => {
                     result = Some(s);
                     break;
@@ -249,35 +250,30 @@ impl ActiveSetKkt {
         result
     }
 
-    fn solve_on(
-        &mut self,
-        working: &[bool],
-        hessian: &[f64],
-        a: &[f64],
-        q: &[f64],
-        b: &[f64],
-    ) -> Round {
-        let (n, rows) = (self.n, self.rows);
-        self.values.fill(0.0);
+    /// Writes the QP Hessian into the KKT values (the primal block, unchanged by the working
+    /// set) with its static regularization.
+    fn load_hessian(&mut self, hessian: &[f64]) {
         for (&p, &v) in self.hessian_position.iter().zip(hessian) {
             self.values[p] = v;
+            self.regularized[p] = v;
         }
+        for &p in &self.diagonal_position[..self.n] {
+            self.regularized[p] += STATIC_REGULARIZATION;
+        }
+    }
+
+    /// Writes the constraint block for `working` (rows in W: their coefficients and the dual
+    /// regularization; rows outside: zeros and the diagonal -1), factorizes and solves.
+    fn solve_on(&mut self, working: &[bool], a: &[f64], q: &[f64], b: &[f64]) -> Round {
+        let (n, rows) = (self.n, self.rows);
         for ((&p, &r), &v) in self.a_position.iter().zip(&self.a_row).zip(a) {
-            if working[r] {
-                self.values[p] = v;
-            }
+            let v = if working[r] { v } else { 0.0 };
+            self.values[p] = v;
+            self.regularized[p] = v;
         }
-        for (&p, _) in self.diagonal_position[n..]
-            .iter()
-            .zip(working)
-            .filter(|(_, &w)| !w)
-        {
-            self.values[p] = -1.0;
-        }
-        self.regularized.copy_from_slice(&self.values);
-        for (i, &p) in self.diagonal_position.iter().enumerate() {
-            let sign = if i < n { 1.0 } else { -1.0 };
-            self.regularized[p] += sign * STATIC_REGULARIZATION;
+        for (&p, &w) in self.diagonal_position[n..].iter().zip(working) {
+            self.values[p] = if w { 0.0 } else { -1.0 };
+            self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
         }
         if !self.factorize() {
             return Round::Failed;
@@ -354,7 +350,8 @@ impl ActiveSetKkt {
         factor.solve(&mut x);
         let mut residual = vec![0.0; rhs.len()];
         let mut previous = f64::INFINITY;
-        for step in 0..=REFINEMENT_STEPS {
+        let mut step = 0;
+        loop {
             residual.copy_from_slice(rhs);
             symmetric_multiply_subtract(&self.layout, &self.values, &x, &mut residual);
             let norm = residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -369,12 +366,12 @@ impl ActiveSetKkt {
                 return (norm <= PREDICTION_TOLERANCE * scale).then_some(x);
             }
             previous = norm;
+            step += 1;
             factor.solve(&mut residual);
             for (xi, ri) in x.iter_mut().zip(&residual) {
                 *xi += ri;
             }
         }
-        None
     }
 
     /// `None` if every row outside the working set holds (A d <= b) and every inequality

@@ -156,6 +156,8 @@ struct Run<'a> {
     exact_qp: bool,
     /// The constraint constants c0 the current QP was built from.
     qp_constants: Vec<f64>,
+    /// The QP gradient with the convexification's correction (buffer).
+    corrected_gradient: Vec<f64>,
 }
 
 impl<'a> Run<'a> {
@@ -248,6 +250,7 @@ impl<'a> Run<'a> {
             diagonal_positions,
             exact_qp: false,
             qp_constants: Vec::new(),
+            corrected_gradient: vec![0.0; st.variables],
         }
     }
 
@@ -255,12 +258,13 @@ impl<'a> Run<'a> {
     /// with an exact convexified Hessian the gradient gets the convexification's correction.
     fn set_qp_linearization(&mut self, gradient: &[f64], c0: &[f64], x: &[f64]) {
         if self.exact_qp {
-            let mut linear = vec![0.0; gradient.len()];
-            self.convexification.gradient_correction(c0, &mut linear);
+            let linear = &mut self.corrected_gradient;
+            linear.fill(0.0);
+            self.convexification.gradient_correction(c0, linear);
             for (l, g) in linear.iter_mut().zip(gradient) {
                 *l += g;
             }
-            self.qp.set_linearization(self.st, &linear, c0, x);
+            self.qp.set_linearization(self.st, linear, c0, x);
         } else {
             self.qp.set_linearization(self.st, gradient, c0, x);
         }

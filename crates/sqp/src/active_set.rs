@@ -36,8 +36,12 @@ const REFINEMENT_STEPS: usize = 10;
 /// set and of the sign of the working set's inequality multipliers.
 const PREDICTION_TOLERANCE: f64 = 1e-10;
 
-/// Working-set revisions (factorizations) per QP at most before Clarabel takes over.
-const WORKING_SET_ROUNDS: usize = 3;
+/// Working-set revisions (factorizations) per QP at most before Clarabel takes over: about
+/// the interior-point iterations Clarabel takes on these QPs (12-15), so a try that runs out
+/// costs about one Clarabel solve. Measured: with 3 rounds no Goddard QP got through its
+/// revisions, with 15 61 of its 67 plain QPs do (in 1-7 rounds; at most 12 on any file),
+/// brachistochrone's 9 of 20 became 19 of 20 (docs/performance.md, speed-up 7).
+const WORKING_SET_ROUNDS: usize = 15;
 
 /// QPs sent to Clarabel without a try after `failures` consecutive failed predictions:
 /// none after up to three, then 1, 2 and at most 3 (a degenerate active set, as on
@@ -480,6 +484,54 @@ mod tests {
         for (d, e) in s.step.iter().zip(SOLUTION) {
             assert!((d - e).abs() < 1e-12, "{:?}", s.step);
         }
+    }
+
+    /// The discrete obstacle problem: min 1/2 d'Ld - sum(d), L the tridiagonal (2, -1)
+    /// Laplacian of 40 points, subject to d_i <= 3 + 40 (t_i - 1/2)^2 (t_i = i/39). From an
+    /// empty working set the primal-dual revisions need 6 rounds (the contact region grows
+    /// a few points per round), more than the 3 rounds once allowed.
+    #[test]
+    fn many_revisions_reach_the_obstacle_solution() {
+        let n = 40;
+        let mut h_entries: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        h_entries.extend((1..n).map(|i| (i - 1, i)));
+        let (hessian, h_pos) = CscLayout::from_entries(n, n, &h_entries);
+        let mut p = vec![0.0; hessian.nnz()];
+        for (k, &pos) in h_pos.iter().enumerate() {
+            p[pos] = if k < n { 2.0 } else { -1.0 };
+        }
+        let a_entries: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        let (a, a_pos) = CscLayout::from_entries(n, n, &a_entries);
+        let mut a_values = vec![0.0; a.nnz()];
+        for &pos in &a_pos {
+            a_values[pos] = 1.0;
+        }
+        let q = vec![-1.0; n];
+        let obstacle: Vec<f64> = (0..n)
+            .map(|i| 3.0 + 40.0 * (i as f64 / (n - 1) as f64 - 0.5).powi(2))
+            .collect();
+        // reference: projected Gauss-Seidel, d_i = min(obstacle_i, (1 + d_{i-1} + d_{i+1}) / 2)
+        let mut reference = vec![0.0; n];
+        for _ in 0..200_000 {
+            for i in 0..n {
+                let left = if i > 0 { reference[i - 1] } else { 0.0 };
+                let right = if i + 1 < n { reference[i + 1] } else { 0.0 };
+                reference[i] = obstacle[i].min(0.5 * (1.0 + left + right));
+            }
+        }
+        let mut kkt = ActiveSetKkt::new(&hessian, &a, 0, &[], &[]);
+        kkt.predict(&vec![0.0; n], &vec![1.0; n]);
+        let s = kkt
+            .solve(&p, &a_values, &q, &obstacle)
+            .expect("revised within the rounds");
+        for (d, e) in s.step.iter().zip(&reference) {
+            assert!((d - e).abs() < 1e-9, "{d} vs {e}");
+        }
+        assert!(s
+            .step
+            .iter()
+            .zip(&obstacle)
+            .any(|(d, o)| (d - o).abs() < 1e-12));
     }
 
     #[test]

@@ -73,6 +73,57 @@ fn brachistochrone_reaches_the_analytic_minimum_time() {
     }
 }
 
+/// The result's `history` carries the iteration log's columns: solved with the log on
+/// stderr, every row's flags (`s`, `e`, `a`), Clarabel iterations and step length equal the
+/// log line of the same iteration, and the last row meets the convergence tolerances.
+#[test]
+fn result_history_matches_the_iteration_log() {
+    let dir = scratch("history");
+    let out = dir.join("result.json");
+    let p = problem("brachistochrone");
+    let o = ascent(&["solve", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let history = r["history"].as_array().unwrap();
+    assert_eq!(history.len() as f64, number(&r, "iterations") + 1.0);
+    let log = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<Vec<&str>> = log
+        .lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>())
+        .filter(|w| w.len() >= 9 && w[0].parse::<usize>().is_ok() && w[1].parse::<f64>().is_ok())
+        .collect();
+    assert_eq!(lines.len(), history.len(), "{log}");
+    let mut predicted = 0;
+    for (row, words) in history.iter().zip(&lines).skip(1) {
+        let flags = words.get(9).copied().unwrap_or("");
+        let flag = |key: &str| row[key].as_bool().unwrap();
+        assert_eq!(
+            flag("second_order_correction"),
+            flags.contains('s'),
+            "{words:?}"
+        );
+        assert_eq!(flag("elastic"), flags.contains('e'), "{words:?}");
+        assert_eq!(
+            flag("predicted_active_set"),
+            flags.contains('a'),
+            "{words:?}"
+        );
+        assert_eq!(
+            row["qp_iterations"].as_u64().unwrap(),
+            words[7].parse::<u64>().unwrap()
+        );
+        let alpha: f64 = words[5].parse().unwrap();
+        assert!((number(row, "step_length") - alpha).abs() <= 1e-2 * alpha);
+        predicted += usize::from(flag("predicted_active_set"));
+    }
+    assert!(
+        predicted > 0,
+        "brachistochrone's settled QPs are solved on the prediction"
+    );
+    let last = history.last().unwrap();
+    assert!(number(last, "stationarity") < 1e-8 && number(last, "constraint_violation") < 1e-8);
+}
+
 #[test]
 fn bryson_denham_reaches_four() {
     let (code, r) = solve("bryson-denham", &[]);

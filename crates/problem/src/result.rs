@@ -72,8 +72,31 @@ pub struct IterationRow {
     pub constraint_violation: f64,
     /// Scaled stationarity error.
     pub stationarity: f64,
+    /// Scaled complementarity error.
+    #[serde(default)]
+    pub complementarity: f64,
     /// Step length of the step into this iterate.
     pub step_length: f64,
+    /// l1 merit penalty at that step (the log's `penalty` column; 0 for the starting point).
+    #[serde(default)]
+    pub penalty: f64,
+    /// Clarabel interior-point iterations spent on that step (all its QPs; 0 when the QP was
+    /// solved on the predicted active set).
+    #[serde(default)]
+    pub qp_iterations: u32,
+    /// Regularization of that step's QP Hessian reported by the convexification (the log's
+    /// `regul` column; 0: no block modified).
+    #[serde(default)]
+    pub regularization: f64,
+    /// The step used a second-order correction (log flag `s`).
+    #[serde(default)]
+    pub second_order_correction: bool,
+    /// The step came from the elastic QP (log flag `e`).
+    #[serde(default)]
+    pub elastic: bool,
+    /// The step's QP was solved on the predicted active set (log flag `a`).
+    #[serde(default)]
+    pub predicted_active_set: bool,
 }
 
 /// The result file written by `ascent solve`. Non-finite numbers are written as `null`.
@@ -184,7 +207,14 @@ impl ResultFile {
                     objective: h.objective,
                     constraint_violation: h.constraint_violation,
                     stationarity: h.stationarity,
+                    complementarity: h.complementarity,
                     step_length: h.step_length,
+                    penalty: h.penalty,
+                    qp_iterations: h.qp_iterations,
+                    regularization: h.regularization,
+                    second_order_correction: h.second_order_correction,
+                    elastic: h.elastic,
+                    predicted_active_set: h.predicted_active_set,
                 })
                 .collect(),
         }

@@ -67,7 +67,7 @@ pub fn run(path: &Path) -> u8 {
     println!("  guess:       {}", describe_guess(&p.guess));
     let o = &p.options.sqp;
     println!(
-        "  solver:      {:?} Hessian, {:?}{}, at most {} iterations, tolerance {:e}, QP refinement {}, QP active-set prediction {}",
+        "  solver:      {:?} Hessian, {:?}{}, at most {} iterations, tolerance {:e}, QP refinement {}, QP active-set prediction {}, exact-Hessian try on the prediction {}",
         o.hessian_mode,
         o.globalization,
         if o.globalization == Globalization::MeritLineSearch && o.nonmonotone_memory > 1 {
@@ -78,7 +78,12 @@ pub fn run(path: &Path) -> u8 {
         o.max_iterations,
         o.primal_tolerance,
         if o.qp_iterative_refinement { "on" } else { "off" },
-        if o.qp_active_set_prediction { "on" } else { "off" }
+        if o.qp_active_set_prediction { "on" } else { "off" },
+        if o.exact_hessian_on_prediction && o.qp_active_set_prediction {
+            "on"
+        } else {
+            "off"
+        }
     );
     let transcription = Transcription::new(
         m,

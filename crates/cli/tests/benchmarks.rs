@@ -103,6 +103,7 @@ fn result_history_matches_the_iteration_log() {
             "{words:?}"
         );
         assert_eq!(flag("elastic"), flags.contains('e'), "{words:?}");
+        assert_eq!(flag("lagrangian_hessian"), flags.contains('x'), "{words:?}");
         assert_eq!(
             flag("predicted_active_set"),
             flags.contains('a'),
@@ -170,16 +171,25 @@ fn minimum_time_to_climb_is_within_one_percent_of_the_published_range() {
 
 #[test]
 fn goddard_reaches_the_published_altitude() {
-    // The singular arc keeps the stage regularization active: the file asks for the
-    // acceptable level (1e-5), which is exit code 3.
+    // The singular arc keeps the stage regularization active to the end; the last steps'
+    // QPs with the Lagrangian Hessian on the predicted active set converge to the optimum
+    // IPOPT finds on the same transcription (1.012836514, validation/reference/
+    // benchmark-optima.md); with the regularized QPs only the solve stopped at the
+    // acceptable level 4.8e-6 below it.
     let (code, r) = solve("goddard", &[]);
-    assert_eq!(code, 3, "status {}", r["status"]);
-    assert_eq!(r["status"], "AcceptableLevel");
+    assert_eq!(code, 0, "status {}", r["status"]);
+    assert_eq!(r["status"], "Converged");
     let hf = number(&r, "objective");
     assert!(
         (hf - 1.01283).abs() < 1e-4,
         "h(tf) = {hf}, published 1.01283"
     );
+    assert!(
+        (hf - 1.012836514).abs() < 1e-6 * 1.012836514,
+        "h(tf) = {hf}, IPOPT on the same transcription 1.012836514"
+    );
+    let history = r["history"].as_array().unwrap();
+    assert!(history.iter().any(|h| h["lagrangian_hessian"] == true));
 }
 
 #[test]
@@ -222,6 +232,7 @@ fn check_prints_the_dimensions() {
     );
     assert!(s.contains("QP refinement off"), "{s}");
     assert!(s.contains("QP active-set prediction on"), "{s}");
+    assert!(s.contains("exact-Hessian try on the prediction on"), "{s}");
 }
 
 #[test]

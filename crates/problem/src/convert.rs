@@ -936,6 +936,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         nonmonotone_memory: s.nonmonotone_memory,
         qp_iterative_refinement: s.qp_iterative_refinement,
         qp_active_set_prediction: s.qp_active_set_prediction,
+        exact_hessian_on_prediction: s.exact_hessian_on_prediction,
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,
         ..Default::default()

@@ -383,6 +383,10 @@ pub struct SolverSpec {
     /// Solve each QP first on the active set predicted from the previous QP (one KKT
     /// factorization, accepted only at a KKT point of the whole QP; default true, docs/sqp.md).
     pub qp_active_set_prediction: bool,
+    /// After a regularized convexification, try the step's QP with the Lagrangian Hessian
+    /// itself on the predicted active set first (accepted with the inertia of a minimizer;
+    /// default true, docs/sqp.md).
+    pub exact_hessian_on_prediction: bool,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -401,6 +405,7 @@ impl Default for SolverSpec {
             nonmonotone_memory: 1,
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
+            exact_hessian_on_prediction: true,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

@@ -97,6 +97,10 @@ pub struct IterationRow {
     /// The step's QP was solved on the predicted active set (log flag `a`).
     #[serde(default)]
     pub predicted_active_set: bool,
+    /// The step's QP had the Lagrangian Hessian itself instead of the convexified one (log
+    /// flag `x`).
+    #[serde(default)]
+    pub lagrangian_hessian: bool,
 }
 
 /// The result file written by `ascent solve`. Non-finite numbers are written as `null`.
@@ -215,6 +219,7 @@ impl ResultFile {
                     second_order_correction: h.second_order_correction,
                     elastic: h.elastic,
                     predicted_active_set: h.predicted_active_set,
+                    lagrangian_hessian: h.lagrangian_hessian,
                 })
                 .collect(),
         }

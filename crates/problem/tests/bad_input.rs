@@ -141,6 +141,12 @@ fn wrong_types() {
         "solver.qp_active_set_prediction",
         &["invalid type", "boolean"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"exact_hessian_on_prediction\": \"yes\"}, \"objective\": {",
+        "solver.exact_hessian_on_prediction",
+        &["invalid type", "boolean"],
+    );
 }
 
 #[test]

@@ -93,7 +93,22 @@ pub(crate) struct ActiveSetKkt {
     skip: usize,
     /// 0..nnz: every KKT value is updated before a refactorization.
     all_positions: Vec<usize>,
-    factor: Option<QDLDLFactorisation<f64>>,
+    /// The factorizations: `[Factorization::SignsForced, Factorization::InertiaCounted]`.
+    factors: [Option<QDLDLFactorisation<f64>>; 2],
+    /// The one the current solve uses.
+    mode: Factorization,
+}
+
+/// How a KKT matrix is factorized and what it must show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Factorization {
+    /// The primal pivots positive, the dual ones negative (QDLDL's signs; a pivot of the
+    /// other sign fails): a positive semidefinite Hessian and independent working rows.
+    SignsForced = 0,
+    /// No signs imposed; the factorization must have n positive pivots (Sylvester's law:
+    /// the inertia of a minimizer, the Hessian positive definite on the null space of the
+    /// working rows) for an indefinite Hessian.
+    InertiaCounted = 1,
 }
 
 /// A QP solution found on the working set: step and multipliers in Clarabel's convention.
@@ -192,7 +207,8 @@ impl ActiveSetKkt {
             failures: 0,
             skip: 0,
             all_positions: (0..nnz).collect(),
-            factor: None,
+            factors: [None, None],
+            mode: Factorization::SignsForced,
         }
     }
 
@@ -231,19 +247,8 @@ impl ActiveSetKkt {
             self.skip -= 1;
             return None;
         }
-        let mut working = self.working.take()?;
-        self.load_hessian(hessian);
-        let mut result = None;
-        for _ in 0..WORKING_SET_ROUNDS {
-            match self.solve_on(&working, a, q, b) {
-                Round::Solved(s) => {
-                    result = Some(s);
-                    break;
-                }
-                Round::Revise(w) => working = w,
-                Round::Failed => break,
-            }
-        }
+        let working = self.working.take()?;
+        let (result, working) = self.revised_solve(working, hessian, a, q, b);
         self.working = Some(working);
         if result.is_some() {
             self.failures = 0;
@@ -252,6 +257,49 @@ impl ActiveSetKkt {
             self.skip = skipped_after(self.failures);
         }
         result
+    }
+
+    /// As [`solve`](Self::solve), for a QP with another Hessian tried before the step's own
+    /// QP: it neither skips nor counts as a failure, and on failure the predicted working set
+    /// is left as it was. A solution is a KKT point with the inertia of a minimizer on its
+    /// working set (n positive pivots), so with an indefinite `hessian` it is a local
+    /// minimizer of the QP.
+    pub fn try_solve(
+        &mut self,
+        hessian: &[f64],
+        a: &[f64],
+        q: &[f64],
+        b: &[f64],
+    ) -> Option<PredictedSolution> {
+        let predicted = self.working.clone()?;
+        self.mode = Factorization::InertiaCounted;
+        let (result, working) = self.revised_solve(predicted, hessian, a, q, b);
+        self.mode = Factorization::SignsForced;
+        if result.is_some() {
+            self.working = Some(working);
+        }
+        result
+    }
+
+    /// The working-set rounds from `working`; the solution if one is found, and the last
+    /// working set.
+    fn revised_solve(
+        &mut self,
+        mut working: Vec<bool>,
+        hessian: &[f64],
+        a: &[f64],
+        q: &[f64],
+        b: &[f64],
+    ) -> (Option<PredictedSolution>, Vec<bool>) {
+        self.load_hessian(hessian);
+        for _ in 0..WORKING_SET_ROUNDS {
+            match self.solve_on(&working, a, q, b) {
+                Round::Solved(s) => return (Some(s), working),
+                Round::Revise(w) => working = w,
+                Round::Failed => break,
+            }
+        }
+        (None, working)
     }
 
     /// Writes the QP Hessian into the KKT values (the primal block, unchanged by the working
@@ -310,10 +358,14 @@ impl ActiveSetKkt {
         }
     }
 
-    /// Numeric factorization of the regularized matrix (symbolic on first use); false on a
-    /// zero pivot or a pivot of the wrong sign (QDLDL's dynamic regularization was needed).
+    /// Numeric factorization of the regularized matrix in the current mode (symbolic on first
+    /// use); false on a zero pivot, or in [`Factorization::SignsForced`] a pivot of the wrong
+    /// sign (QDLDL's dynamic regularization was needed), or in
+    /// [`Factorization::InertiaCounted`] other than n positive pivots.
     fn factorize(&mut self) -> bool {
-        match &mut self.factor {
+        let n = self.n;
+        let mode = self.mode;
+        match &mut self.factors[mode as usize] {
             Some(f) => {
                 f.update_values(&self.all_positions, &self.regularized);
                 if f.refactor().is_err() {
@@ -328,27 +380,40 @@ impl ActiveSetKkt {
                     self.layout.rowval.clone(),
                     self.regularized.clone(),
                 );
-                let mut signs = vec![1i8; self.n];
-                signs.extend(std::iter::repeat_n(-1i8, self.rows));
-                let settings = QDLDLSettings {
-                    Dsigns: Some(signs),
-                    ..QDLDLSettings::default()
+                let settings = match mode {
+                    Factorization::SignsForced => {
+                        let mut signs = vec![1i8; n];
+                        signs.extend(std::iter::repeat_n(-1i8, self.rows));
+                        QDLDLSettings {
+                            Dsigns: Some(signs),
+                            ..QDLDLSettings::default()
+                        }
+                    }
+                    Factorization::InertiaCounted => QDLDLSettings {
+                        regularize_enable: false,
+                        ..QDLDLSettings::default()
+                    },
                 };
                 match QDLDLFactorisation::new(&k, Some(settings)) {
-                    Ok(f) => self.factor = Some(f),
+                    Ok(f) => self.factors[mode as usize] = Some(f),
                     Err(_) => return false,
                 }
             }
         }
-        self.factor
+        self.factors[mode as usize]
             .as_ref()
-            .is_some_and(|f| f.regularize_count() == 0)
+            .is_some_and(|f| match mode {
+                Factorization::SignsForced => f.regularize_count() == 0,
+                Factorization::InertiaCounted => {
+                    f.positive_inertia() == n && f.D.iter().all(|d| d.is_finite() && *d != 0.0)
+                }
+            })
     }
 
     /// Solves K x = rhs with the regularized factors and iterative refinement against the
     /// unregularized K; `None` if the residual does not reach the tolerance.
     fn refined_solve(&mut self, rhs: &[f64]) -> Option<Vec<f64>> {
-        let factor = self.factor.as_mut()?;
+        let factor = self.factors[self.mode as usize].as_mut()?;
         let scale = 1.0 + rhs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut x = rhs.to_vec();
         factor.solve(&mut x);
@@ -541,6 +606,32 @@ mod tests {
         let w = kkt.working.clone().unwrap();
         assert_eq!(w, vec![true, true, false, false]);
         assert!(kkt.solve(&p, &a, &q, &b).is_some());
+    }
+
+    /// The example with P = diag(1, -1, c): negative curvature in d2, which row 1 fixes. On
+    /// the working set {equality, row 1} the null space is (1, 0, -1), curvature 1 + c. With
+    /// c = 1 the reduced Hessian is positive definite and the KKT point of the convex case
+    /// stays (d1 = 1 - z0, d3 = -z0, z0 = 1/8; row 1: -d2 - 2 + z0 + z1 = 0, z1 = 2.125), a
+    /// local minimizer of the nonconvex QP; with c = -3 it is a saddle and is refused.
+    #[test]
+    fn indefinite_hessian_is_accepted_with_the_inertia_of_a_minimizer() {
+        let (mut kkt, _, a, q, b) = example();
+        kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
+        let s = kkt
+            .try_solve(&[1.0, -1.0, 1.0], &a, &q, &b)
+            .expect("reduced Hessian positive definite");
+        for (d, e) in s.step.iter().zip(SOLUTION) {
+            assert!((d - e).abs() < 1e-12, "{:?}", s.step);
+        }
+        for (z, e) in s.z.iter().zip([0.125, 2.125, 0.0, 0.0]) {
+            assert!((z - e).abs() < 1e-12, "{:?}", s.z);
+        }
+        let (mut kkt, _, a, q, b) = example();
+        kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
+        assert!(kkt.try_solve(&[1.0, -1.0, -3.0], &a, &q, &b).is_none());
+        // a failed try leaves the prediction for the step's own QP, and is not a failure
+        assert_eq!(kkt.working, Some(vec![true, true, false, false]));
+        assert_eq!(kkt.failures, 0);
     }
 
     #[test]

@@ -93,6 +93,11 @@ pub struct SqpOptions {
     /// whole QP), and call Clarabel's interior-point method only when it is not (default
     /// true).
     pub qp_active_set_prediction: bool,
+    /// After a convexification that regularized the Hessian, first try the step's QP with
+    /// the Lagrangian Hessian itself on the predicted active set, accepted at a KKT point
+    /// with the inertia of a minimizer, in the local phase (docs/sqp.md; default true).
+    /// Needs `qp_active_set_prediction`.
+    pub exact_hessian_on_prediction: bool,
 }
 
 impl Default for SqpOptions {
@@ -123,6 +128,7 @@ impl Default for SqpOptions {
             qp_max_iterations: 200,
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
+            exact_hessian_on_prediction: true,
         }
     }
 }

@@ -15,7 +15,7 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-use crate::active_set::ActiveSetKkt;
+use crate::active_set::{ActiveSetKkt, PredictedSolution};
 use crate::csc_layout::CscLayout;
 use crate::problem::{is_finite_bound, NlpStructure};
 
@@ -120,6 +120,9 @@ pub(crate) struct QpSolution {
     /// Solved on the active set predicted from the previous QP (one KKT factorization,
     /// no Clarabel iterations).
     pub predicted: bool,
+    /// Solved with the Lagrangian Hessian itself in place of the convexified one
+    /// ([`QpSubproblem::try_on_prediction`]).
+    pub lagrangian_hessian: bool,
 }
 
 /// One Clarabel attempt of the retry ladder: its tolerances and whether each KKT solve is
@@ -404,6 +407,31 @@ impl QpSubproblem {
         cones
     }
 
+    /// The plain QP with `hessian` in place of the current Hessian values, solved on the
+    /// predicted active set only ([`ActiveSetKkt::try_solve`]); `None` without a prediction
+    /// or when no KKT point with the inertia of a minimizer is found.
+    pub fn try_on_prediction(&mut self, hessian: &[f64]) -> Option<QpSolution> {
+        let kkt = self.active_set.as_mut()?;
+        let p = kkt.try_solve(hessian, &self.a_plain.values, &self.q_plain, &self.b_plain)?;
+        Some(self.predicted_solution(p, true))
+    }
+
+    /// A solution found on the predicted active set, in the crate's convention.
+    fn predicted_solution(&self, p: PredictedSolution, lagrangian_hessian: bool) -> QpSolution {
+        let (multipliers, bound_multipliers) = self.crate_multipliers(&p.z);
+        QpSolution {
+            step: p.step,
+            multipliers,
+            bound_multipliers,
+            elastic_slack: 0.0,
+            iterations: 0,
+            reduced_accuracy: false,
+            retry: None,
+            predicted: true,
+            lagrangian_hessian,
+        }
+    }
+
     /// Solves the plain or elastic QP with the current values; when Clarabel fails, again
     /// with each retry of the ladder in turn (refinement, then each of
     /// [`RELAXED_TOLERANCES`]); a failure message names every attempt.
@@ -415,17 +443,7 @@ impl QpSubproblem {
                 &self.q_plain,
                 &self.b_plain,
             ) {
-                let (multipliers, bound_multipliers) = self.crate_multipliers(&p.z);
-                return QpOutcome::Solved(QpSolution {
-                    step: p.step,
-                    multipliers,
-                    bound_multipliers,
-                    elastic_slack: 0.0,
-                    iterations: 0,
-                    reduced_accuracy: false,
-                    retry: None,
-                    predicted: true,
-                });
+                return QpOutcome::Solved(self.predicted_solution(p, false));
             }
         }
         let mut failures = match self.solve_at(kind, 0) {
@@ -565,6 +583,7 @@ impl QpSubproblem {
             reduced_accuracy,
             retry: None,
             predicted: false,
+            lagrangian_hessian: false,
         })
     }
 

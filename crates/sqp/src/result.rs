@@ -78,6 +78,9 @@ pub struct IterationRecord {
     /// The step's QP was solved on the active set predicted from the previous QP (one KKT
     /// factorization instead of Clarabel's iterations).
     pub predicted_active_set: bool,
+    /// The step's QP had the Lagrangian Hessian itself, not the convexified one (solved on
+    /// the predicted active set with the inertia of a minimizer; log flag `x`).
+    pub lagrangian_hessian: bool,
 }
 
 /// Wall-clock time split in seconds.

@@ -156,6 +156,11 @@ struct Run<'a> {
     exact_qp: bool,
     /// The constraint constants c0 the current QP was built from.
     qp_constants: Vec<f64>,
+    /// The Lagrangian Hessian before convexification, in the QP Hessian's layout, and
+    /// whether the convexification regularized it (then the step's QP is first tried with
+    /// it on the predicted active set, [`Run::exact_hessian_step`]).
+    lagrangian_hessian: Vec<f64>,
+    regularized: bool,
     /// The QP gradient with the convexification's correction (buffer).
     corrected_gradient: Vec<f64>,
 }
@@ -250,6 +255,8 @@ impl<'a> Run<'a> {
             diagonal_positions,
             exact_qp: false,
             qp_constants: Vec::new(),
+            lagrangian_hessian: Vec::new(),
+            regularized: false,
             corrected_gradient: vec![0.0; st.variables],
         }
     }
@@ -358,6 +365,7 @@ impl<'a> Run<'a> {
     ) -> Result<ConvexificationReport, (SqpStatus, String)> {
         let t = Instant::now();
         self.exact_qp = false;
+        self.regularized = false;
         let result = if let Some((bfgs, pos)) = &self.bfgs {
             self.qp.hessian_values.fill(0.0);
             for (v, &p) in bfgs.upper_values().zip(pos) {
@@ -390,6 +398,7 @@ impl<'a> Run<'a> {
                         for (v, &p) in self.user_hessian.iter().zip(&self.hessian_position) {
                             self.qp.hessian_values[p] += v;
                         }
+                        self.lagrangian_hessian.clone_from(&self.qp.hessian_values);
                         let input = ConvexificationInput {
                             variables: self.st.variables,
                             iteration,
@@ -420,6 +429,7 @@ impl<'a> Run<'a> {
                                 )),
                                 None => {
                                     self.exact_qp = report.modified_blocks == 0;
+                                    self.regularized = report.modified_blocks > 0;
                                     Ok(report)
                                 }
                             })
@@ -461,13 +471,13 @@ impl<'a> Run<'a> {
 
     /// d'Bd with the current QP Hessian values.
     fn curvature(&self, d: &[f64]) -> f64 {
+        self.curvature_of(&self.qp.hessian_values, d)
+    }
+
+    /// d'Hd for Hessian values `h` in the QP Hessian's layout.
+    fn curvature_of(&self, h: &[f64], d: &[f64]) -> f64 {
         let mut s = 0.0;
-        for ((&r, &c), &v) in self
-            .hessian_rows
-            .iter()
-            .zip(&self.hessian_cols)
-            .zip(&self.qp.hessian_values)
-        {
+        for ((&r, &c), &v) in self.hessian_rows.iter().zip(&self.hessian_cols).zip(h) {
             s += if r == c {
                 v * d[r] * d[r]
             } else {
@@ -484,6 +494,32 @@ impl<'a> Run<'a> {
             lin[i] += jacobian[k] * d[j];
         }
         violation_l1(self.st, &lin)
+    }
+
+    /// After a convexification that regularized the Hessian, the step's QP with the
+    /// Lagrangian Hessian itself, solved on the predicted active set: accepted when it ends
+    /// at a KKT point whose factorization has the inertia of a minimizer on its working set
+    /// (the reduced Hessian positive definite there, which the stage-wise test does not see
+    /// when curvature is negative within a stage but positive overall) and the curvature
+    /// along the step is positive (the merit function's slope needs it). The step is then
+    /// Newton's, with its multipliers.
+    fn exact_hessian_step(&mut self) -> Option<QpSolution> {
+        if !(self.regularized && self.opt.exact_hessian_on_prediction) {
+            return None;
+        }
+        let t = Instant::now();
+        let hessian = std::mem::take(&mut self.lagrangian_hessian);
+        let solution = self.qp.try_on_prediction(&hessian);
+        let accepted = solution.filter(|s| self.curvature_of(&hessian, &s.step) > 0.0);
+        self.lagrangian_hessian = hessian;
+        self.timings.qp_solve += t.elapsed().as_secs_f64();
+        if accepted.is_some() {
+            self.log.line(
+                2,
+                "       QP with the Lagrangian Hessian solved on the predicted active set",
+            );
+        }
+        accepted
     }
 
     fn solve_qp(&mut self, kind: QpKind) -> QpOutcome {
@@ -754,7 +790,16 @@ impl<'a> Run<'a> {
             let mut shift = 0.0f64;
             let mut shift_retries = 0usize;
             let accepted = loop {
-                let sol: QpSolution = if !elastic {
+                let exact =
+                    if !elastic && shift == 0.0 && kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
+                    {
+                        self.exact_hessian_step()
+                    } else {
+                        None
+                    };
+                let sol: QpSolution = if let Some(s) = exact {
+                    s
+                } else if !elastic {
                     match self.solve_qp(QpKind::Plain) {
                         QpOutcome::Solved(s) => s,
                         QpOutcome::Infeasible => {
@@ -1016,10 +1061,15 @@ impl<'a> Run<'a> {
                 step_length: alpha,
                 penalty,
                 qp_iterations: qp_iterations + step.qp_iterations,
-                regularization: report.regularization + shift,
+                regularization: if sol.lagrangian_hessian {
+                    0.0
+                } else {
+                    report.regularization + shift
+                },
                 second_order_correction: step.second_order_correction,
                 elastic: sol.elastic_slack > 0.0 || matches!(step.kind, QpKind::Elastic(_)),
                 predicted_active_set: sol.predicted,
+                lagrangian_hessian: sol.lagrangian_hessian,
                 ..IterationRecord::default()
             };
             iteration += 1;
@@ -1308,6 +1358,13 @@ const SHIFT_INITIAL: f64 = 1e-4;
 const SHIFT_GROWTH: f64 = 100.0;
 /// Retries with a growing shift before the line search backtracks to `min_step`.
 const MAX_SHIFT_RETRIES: usize = 5;
+
+/// Largest scaled constraint violation at which the step's QP is tried with the Lagrangian
+/// Hessian itself ([`Run::exact_hessian_step`]): the local phase. On the files the exact
+/// steps accepted in the global phase (violation 1.4e-2 to 2.6e-1: orbit raising,
+/// min-time-to-climb, SSTO minimum time) cost 0 to 3 iterations, those of Goddard's last
+/// iterations (below 1e-6) made it converge.
+const EXACT_STEP_VIOLATION: f64 = 1e-3;
 
 fn base_scale(hessian_values: &[f64]) -> f64 {
     hessian_values.iter().fold(1.0f64, |a, v| a.max(v.abs()))

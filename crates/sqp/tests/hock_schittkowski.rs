@@ -158,16 +158,21 @@ fn hock_schittkowski_without_qp_refinement() {
 }
 
 /// With every QP solved by Clarabel's interior-point method (no active-set prediction) the
-/// published optima are reached too, and the default solves (prediction on) reach them in
-/// no more iterations on any problem (the predicted QP solutions are the same QP solutions,
-/// to the QP tolerances; measured: the same counts on all 19).
+/// published optima are reached too, and with the prediction on they are reached in no more
+/// iterations on any problem (the predicted QP solutions are the same QP solutions, to the
+/// QP tolerances; measured: the same counts on all 19). The exact-Hessian try on the
+/// prediction is off in both: it changes the QPs (next test).
 #[test]
 fn hock_schittkowski_without_active_set_prediction() {
     let off = run_set_with(&SqpOptions {
         qp_active_set_prediction: false,
+        exact_hessian_on_prediction: false,
         ..SqpOptions::default()
     });
-    let on = run_set_with(&SqpOptions::default());
+    let on = run_set_with(&SqpOptions {
+        exact_hessian_on_prediction: false,
+        ..SqpOptions::default()
+    });
     assert!(off.len() >= 15);
     assert_eq!(on.len(), off.len());
     let predicted: usize = on
@@ -183,6 +188,32 @@ fn hock_schittkowski_without_active_set_prediction() {
             b.iterations
         );
     }
+}
+
+/// The step's QP with the Lagrangian Hessian itself on the predicted active set (default on)
+/// keeps every published optimum and is taken on some problems; measured over the 19: 145
+/// iterations with it, 147 without (HS71 7 -> 5, HS28 and HS48 2 -> 1, HS46 and HS78 one
+/// more).
+#[test]
+fn hock_schittkowski_with_the_lagrangian_hessian_on_the_prediction() {
+    let without = run_set_with(&SqpOptions {
+        exact_hessian_on_prediction: false,
+        ..SqpOptions::default()
+    });
+    let with = run_set_with(&SqpOptions::default());
+    assert_eq!(with.len(), without.len());
+    let taken: usize = with
+        .iter()
+        .map(|(_, r)| r.history.iter().filter(|h| h.lagrangian_hessian).count())
+        .sum();
+    assert!(taken > 0, "no step used the Lagrangian Hessian");
+    let total = |set: &[(String, SqpResult)]| set.iter().map(|(_, r)| r.iterations).sum::<usize>();
+    assert!(
+        total(&with) <= total(&without),
+        "{} iterations with the Lagrangian Hessian, {} without",
+        total(&with),
+        total(&without)
+    );
 }
 
 /// The l1 merit penalty never decreases along a solve (it used to be divided by 10 when far

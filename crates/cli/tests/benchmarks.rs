@@ -171,11 +171,11 @@ fn minimum_time_to_climb_is_within_one_percent_of_the_published_range() {
 
 #[test]
 fn goddard_reaches_the_published_altitude() {
-    // The singular arc keeps the stage regularization active to the end; the last steps'
-    // QPs with the Lagrangian Hessian on the predicted active set converge to the optimum
-    // IPOPT finds on the same transcription (1.012836514, validation/reference/
-    // benchmark-optima.md); with the regularized QPs only the solve stopped at the
-    // acceptable level 4.8e-6 below it.
+    // The singular arc keeps the stage regularization active to the end; the steps with
+    // the Lagrangian Hessian on the predicted active set converge to the optimum IPOPT
+    // finds on the same transcription (1.012836514, validation/reference/
+    // benchmark-optima.md); with the regularized QPs only, the solve stopped at the
+    // acceptable level 4.8e-6 below it after a linear tail.
     let (code, r) = solve("goddard", &[]);
     assert_eq!(code, 0, "status {}", r["status"]);
     assert_eq!(r["status"], "Converged");
@@ -190,6 +190,15 @@ fn goddard_reaches_the_published_altitude() {
     );
     let history = r["history"].as_array().unwrap();
     assert!(history.iter().any(|h| h["lagrangian_hessian"] == true));
+    // the last step is Newton's: its KKT error is quadratic in the one before
+    let error = |h: &Value| number(h, "constraint_violation").max(number(h, "stationarity"));
+    let (before, last) = (&history[history.len() - 2], &history[history.len() - 1]);
+    assert!(
+        error(last) <= 10.0 * error(before).powi(2),
+        "{} after {}",
+        error(last),
+        error(before)
+    );
 }
 
 #[test]

@@ -55,8 +55,9 @@ fn skipped_after(failures: usize) -> usize {
 enum Round {
     /// A KKT point of the whole QP.
     Solved(PredictedSolution),
-    /// Not one; the next working set to try.
-    Revise(Vec<bool>),
+    /// Not one; the next working set to try, and the one with a single violated row added
+    /// (instead of all of them) when several were.
+    Revise(Vec<bool>, Option<Vec<bool>>),
     /// The factorization or the refinement failed.
     Failed,
 }
@@ -87,6 +88,8 @@ pub(crate) struct ActiveSetKkt {
     fixed_lower: Vec<bool>,
     /// The predicted working set (per row), if a QP has been solved.
     working: Option<Vec<bool>>,
+    /// The prediction an accepted [`Self::try_solve`] replaced, until the next solve.
+    replaced: Option<Vec<bool>>,
     /// Consecutive QPs the prediction failed on, and the QPs still to skip before the next
     /// try ([`skipped_after`]).
     failures: usize,
@@ -204,6 +207,7 @@ impl ActiveSetKkt {
             fixed_upper,
             fixed_lower,
             working: None,
+            replaced: None,
             failures: 0,
             skip: 0,
             all_positions: (0..nnz).collect(),
@@ -247,6 +251,7 @@ impl ActiveSetKkt {
             self.skip -= 1;
             return None;
         }
+        self.replaced = None;
         let working = self.working.take()?;
         let (result, working) = self.revised_solve(working, hessian, a, q, b);
         self.working = Some(working);
@@ -260,25 +265,34 @@ impl ActiveSetKkt {
     }
 
     /// As [`solve`](Self::solve), for a QP with another Hessian tried before the step's own
-    /// QP: it neither skips nor counts as a failure, and on failure the predicted working set
-    /// is left as it was. A solution is a KKT point with the inertia of a minimizer on its
-    /// working set (n positive pivots), so with an indefinite `hessian` it is a local
-    /// minimizer of the QP.
+    /// QP: it neither skips nor counts as a failure, and unless a solution is found and
+    /// `accept` takes its step, the predicted working set is left as it was. A solution is a
+    /// KKT point with the inertia of a minimizer on its working set (n positive pivots), so
+    /// with an indefinite `hessian` it is a local minimizer of the QP.
     pub fn try_solve(
         &mut self,
         hessian: &[f64],
         a: &[f64],
         q: &[f64],
         b: &[f64],
+        accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
         self.mode = Factorization::InertiaCounted;
         let (result, working) = self.revised_solve(predicted, hessian, a, q, b);
         self.mode = Factorization::SignsForced;
+        let result = result.filter(|s| accept(&s.step));
         if result.is_some() {
-            self.working = Some(working);
+            self.replaced = self.working.replace(working);
         }
         result
+    }
+
+    /// Back to the working set predicted before the last accepted [`Self::try_solve`].
+    pub fn revert_try(&mut self) {
+        if let Some(w) = self.replaced.take() {
+            self.working = Some(w);
+        }
     }
 
     /// The working-set rounds from `working`; the solution if one is found, and the last
@@ -292,11 +306,22 @@ impl ActiveSetKkt {
         b: &[f64],
     ) -> (Option<PredictedSolution>, Vec<bool>) {
         self.load_hessian(hessian);
+        let mut single = None;
         for _ in 0..WORKING_SET_ROUNDS {
             match self.solve_on(&working, a, q, b) {
                 Round::Solved(s) => return (Some(s), working),
-                Round::Revise(w) => working = w,
-                Round::Failed => break,
+                Round::Revise(w, one) => {
+                    working = w;
+                    single = one;
+                }
+                // the rows added together were dependent or inconsistent: for the Lagrangian
+                // Hessian's QP, add only the most violated one (the convexified QP goes to
+                // Clarabel instead; there the fallback shuffled the SSTO solves' iterations,
+                // 38 -> 46 at N = 25, with no gain elsewhere)
+                Round::Failed => match single.take() {
+                    Some(w) if self.mode == Factorization::InertiaCounted => working = w,
+                    _ => break,
+                },
             }
         }
         (None, working)
@@ -344,7 +369,7 @@ impl ActiveSetKkt {
         };
         let (step, z) = solution.split_at_mut(n);
         match self.revision(working, step, z, a, b) {
-            Some(w) => Round::Revise(w),
+            Some((w, one)) => Round::Revise(w, one),
             None => {
                 for (zr, &fixed) in z.iter_mut().zip(&self.fixed_upper).skip(self.equalities) {
                     if !fixed {
@@ -446,7 +471,8 @@ impl ActiveSetKkt {
     /// `None` if every row outside the working set holds (A d <= b) and every inequality
     /// multiplier in it is nonnegative, to the tolerance; otherwise the revised working set:
     /// without the rows of negative multipliers, with the violated rows (in place of their
-    /// partners).
+    /// partners); and, when several rows are violated, the same set with only the most
+    /// violated of them (relative to `1 + |b_r|`) added.
     fn revision(
         &self,
         working: &[bool],
@@ -454,7 +480,7 @@ impl ActiveSetKkt {
         z: &[f64],
         a: &[f64],
         b: &[f64],
-    ) -> Option<Vec<bool>> {
+    ) -> Option<(Vec<bool>, Option<Vec<bool>>)> {
         let mut ad = vec![0.0; self.rows];
         for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
             ad[r] += v * step[j];
@@ -462,6 +488,7 @@ impl ActiveSetKkt {
         let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
         let mut revised = working.to_vec();
         let mut changed = false;
+        let mut added: Vec<(usize, f64)> = Vec::new();
         for r in self.equalities..self.rows {
             if self.fixed_upper[r] || self.fixed_lower[r] {
                 continue;
@@ -475,9 +502,31 @@ impl ActiveSetKkt {
                     revised[o] = false;
                 }
                 changed = true;
+                added.push((r, (ad[r] - b[r]) / (1.0 + b[r].abs())));
             }
         }
-        changed.then_some(revised)
+        if !changed {
+            return None;
+        }
+        let single = (added.len() > 1).then(|| {
+            let (worst, _) =
+                added
+                    .iter()
+                    .copied()
+                    .fold((0, f64::NEG_INFINITY), |m, e| if e.1 > m.1 { e } else { m });
+            // the other added rows out again, their partners as they were
+            let mut one = revised.clone();
+            for &(r, _) in &added {
+                if r != worst {
+                    one[r] = false;
+                    if let Some(o) = self.partner[r] {
+                        one[o] = working[o];
+                    }
+                }
+            }
+            one
+        });
+        Some((revised, single))
     }
 }
 
@@ -618,7 +667,7 @@ mod tests {
         let (mut kkt, _, a, q, b) = example();
         kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
         let s = kkt
-            .try_solve(&[1.0, -1.0, 1.0], &a, &q, &b)
+            .try_solve(&[1.0, -1.0, 1.0], &a, &q, &b, |_| true)
             .expect("reduced Hessian positive definite");
         for (d, e) in s.step.iter().zip(SOLUTION) {
             assert!((d - e).abs() < 1e-12, "{:?}", s.step);
@@ -628,10 +677,46 @@ mod tests {
         }
         let (mut kkt, _, a, q, b) = example();
         kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
-        assert!(kkt.try_solve(&[1.0, -1.0, -3.0], &a, &q, &b).is_none());
+        assert!(kkt
+            .try_solve(&[1.0, -1.0, -3.0], &a, &q, &b, |_| true)
+            .is_none());
         // a failed try leaves the prediction for the step's own QP, and is not a failure
         assert_eq!(kkt.working, Some(vec![true, true, false, false]));
         assert_eq!(kkt.failures, 0);
+    }
+
+    /// min 1/2 |d|^2 - d1 - d2 (unconstrained minimizer (1, 1)) subject to row A:
+    /// d1 + d2 <= 0 and row B: 2 d1 + 2 d2 <= 1, parallel. Both are violated at (1, 1) (by 2
+    /// and, relative to 1 + |b|, by 1.5); with both in the working set the KKT matrix is
+    /// singular and its rows inconsistent. Adding only the most violated, A, gives the
+    /// solution d = 0, z_A = 1, z_B = 0 (stationarity d - 1 + z_A = 0), where B holds.
+    #[test]
+    fn inconsistent_additions_fall_back_to_the_most_violated_row() {
+        let make = || {
+            let (hessian, _) = CscLayout::from_entries(2, 2, &[(0, 0), (1, 1)]);
+            let (a, pos) = CscLayout::from_entries(2, 2, &[(0, 0), (0, 1), (1, 0), (1, 1)]);
+            let mut a_values = vec![0.0; a.nnz()];
+            for (&p, v) in pos.iter().zip([1.0, 1.0, 2.0, 2.0]) {
+                a_values[p] = v;
+            }
+            let mut kkt = ActiveSetKkt::new(&hessian, &a, 0, &[], &[]);
+            kkt.predict(&[0.0, 0.0], &[1.0, 1.0]);
+            (kkt, a_values)
+        };
+        let (q, b) = ([-1.0, -1.0], [0.0, 1.0]);
+        let (mut kkt, a) = make();
+        let s = kkt
+            .try_solve(&[1.0, 1.0], &a, &q, &b, |_| true)
+            .expect("solved after the single addition");
+        assert!(s.step.iter().all(|d| d.abs() < 1e-12), "{:?}", s.step);
+        assert!(
+            (s.z[0] - 1.0).abs() < 1e-12 && s.z[1].abs() < 1e-12,
+            "{:?}",
+            s.z
+        );
+        // the convexified QP's solve has no fallback: Clarabel takes such a QP
+        let (mut kkt, a) = make();
+        assert!(kkt.solve(&[1.0, 1.0], &a, &q, &b).is_none());
     }
 
     #[test]

@@ -408,12 +408,30 @@ impl QpSubproblem {
     }
 
     /// The plain QP with `hessian` in place of the current Hessian values, solved on the
-    /// predicted active set only ([`ActiveSetKkt::try_solve`]); `None` without a prediction
-    /// or when no KKT point with the inertia of a minimizer is found.
-    pub fn try_on_prediction(&mut self, hessian: &[f64]) -> Option<QpSolution> {
+    /// predicted active set only ([`ActiveSetKkt::try_solve`]); `None` without a prediction,
+    /// when no KKT point with the inertia of a minimizer is found, or when `accept` refuses
+    /// its step.
+    pub fn try_on_prediction(
+        &mut self,
+        hessian: &[f64],
+        accept: impl Fn(&[f64]) -> bool,
+    ) -> Option<QpSolution> {
         let kkt = self.active_set.as_mut()?;
-        let p = kkt.try_solve(hessian, &self.a_plain.values, &self.q_plain, &self.b_plain)?;
+        let p = kkt.try_solve(
+            hessian,
+            &self.a_plain.values,
+            &self.q_plain,
+            &self.b_plain,
+            accept,
+        )?;
         Some(self.predicted_solution(p, true))
+    }
+
+    /// Restores the prediction from before the last accepted [`Self::try_on_prediction`].
+    pub fn revert_prediction(&mut self) {
+        if let Some(kkt) = self.active_set.as_mut() {
+            kkt.revert_try();
+        }
     }
 
     /// A solution found on the predicted active set, in the crate's convention.

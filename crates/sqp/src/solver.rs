@@ -471,20 +471,12 @@ impl<'a> Run<'a> {
 
     /// d'Bd with the current QP Hessian values.
     fn curvature(&self, d: &[f64]) -> f64 {
-        self.curvature_of(&self.qp.hessian_values, d)
-    }
-
-    /// d'Hd for Hessian values `h` in the QP Hessian's layout.
-    fn curvature_of(&self, h: &[f64], d: &[f64]) -> f64 {
-        let mut s = 0.0;
-        for ((&r, &c), &v) in self.hessian_rows.iter().zip(&self.hessian_cols).zip(h) {
-            s += if r == c {
-                v * d[r] * d[r]
-            } else {
-                2.0 * v * d[r] * d[c]
-            };
-        }
-        s
+        quadratic_form(
+            &self.hessian_rows,
+            &self.hessian_cols,
+            &self.qp.hessian_values,
+            d,
+        )
     }
 
     /// l1 violation of the linearization c + J d.
@@ -508,10 +500,14 @@ impl<'a> Run<'a> {
             return None;
         }
         let t = Instant::now();
-        let hessian = std::mem::take(&mut self.lagrangian_hessian);
-        let solution = self.qp.try_on_prediction(&hessian);
-        let accepted = solution.filter(|s| self.curvature_of(&hessian, &s.step) > 0.0);
-        self.lagrangian_hessian = hessian;
+        let (rows, cols, hessian) = (
+            &self.hessian_rows,
+            &self.hessian_cols,
+            &self.lagrangian_hessian,
+        );
+        let accepted = self
+            .qp
+            .try_on_prediction(hessian, |d| quadratic_form(rows, cols, hessian, d) > 0.0);
         self.timings.qp_solve += t.elapsed().as_secs_f64();
         if accepted.is_some() {
             self.log.line(
@@ -520,6 +516,17 @@ impl<'a> Run<'a> {
             );
         }
         accepted
+    }
+
+    /// The Lagrangian Hessian's step failed its line search: back to the penalty and the
+    /// predicted working set from before it.
+    fn drop_exact_step(&mut self, penalty: &mut f64, penalty_before: f64) {
+        *penalty = penalty_before;
+        self.qp.revert_prediction();
+        self.log.line(
+            2,
+            "       line search failed on the Lagrangian Hessian's step: convexified QP",
+        );
     }
 
     fn solve_qp(&mut self, kind: QpKind) -> QpOutcome {
@@ -789,14 +796,20 @@ impl<'a> Run<'a> {
             let base_hessian = self.qp.hessian_values.clone();
             let mut shift = 0.0f64;
             let mut shift_retries = 0usize;
+            // the Lagrangian Hessian's step is tried once per iteration; if its line search
+            // fails, the iteration goes on as if it had not been tried (penalty included)
+            let mut exact_allowed = true;
+            let penalty_before = penalty;
             let accepted = loop {
-                let exact =
-                    if !elastic && shift == 0.0 && kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
-                    {
-                        self.exact_hessian_step()
-                    } else {
-                        None
-                    };
+                let exact = if exact_allowed
+                    && !elastic
+                    && shift == 0.0
+                    && kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
+                {
+                    self.exact_hessian_step()
+                } else {
+                    None
+                };
                 let sol: QpSolution = if let Some(s) = exact {
                     s
                 } else if !elastic {
@@ -937,6 +950,11 @@ impl<'a> Run<'a> {
                         allow_shift,
                     ) {
                         Ok(step) => break Some((step, sol)),
+                        Err(LineSearchFailure::TooShort) if sol.lagrangian_hessian => {
+                            self.drop_exact_step(&mut penalty, penalty_before);
+                            exact_allowed = false;
+                            continue;
+                        }
                         Err(LineSearchFailure::TooShort) => {
                             shift = self.raise_shift(&base_hessian, shift, "filter step length");
                             shift_retries += 1;
@@ -967,6 +985,13 @@ impl<'a> Run<'a> {
                             filter.release(theta, step.point.objective);
                         }
                         break Some((step, sol));
+                    }
+                    Err(LineSearchFailure::TooShort | LineSearchFailure::NoDecrease)
+                        if sol.lagrangian_hessian =>
+                    {
+                        self.drop_exact_step(&mut penalty, penalty_before);
+                        exact_allowed = false;
+                        continue;
                     }
                     Err(LineSearchFailure::TooShort) => {
                         // the QP model is poor (tiny curvature): shift its diagonal and re-solve
@@ -1365,6 +1390,19 @@ const MAX_SHIFT_RETRIES: usize = 5;
 /// min-time-to-climb, SSTO minimum time) cost 0 to 3 iterations, those of Goddard's last
 /// iterations (below 1e-6) made it converge.
 const EXACT_STEP_VIOLATION: f64 = 1e-3;
+
+/// d'Hd for the upper-triangle values `h` at (`rows`, `cols`).
+fn quadratic_form(rows: &[usize], cols: &[usize], h: &[f64], d: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for ((&r, &c), &v) in rows.iter().zip(cols).zip(h) {
+        s += if r == c {
+            v * d[r] * d[r]
+        } else {
+            2.0 * v * d[r] * d[c]
+        };
+    }
+    s
+}
 
 fn base_scale(hessian_values: &[f64]) -> f64 {
     hessian_values.iter().fold(1.0f64, |a, v| a.max(v.abs()))

@@ -1385,11 +1385,12 @@ const SHIFT_GROWTH: f64 = 100.0;
 const MAX_SHIFT_RETRIES: usize = 5;
 
 /// Largest scaled constraint violation at which the step's QP is tried with the Lagrangian
-/// Hessian itself ([`Run::exact_hessian_step`]): the local phase. On the files the exact
-/// steps accepted in the global phase (violation 1.4e-2 to 2.6e-1: orbit raising,
-/// min-time-to-climb, SSTO minimum time) cost 0 to 3 iterations, those of Goddard's last
-/// iterations (below 1e-6) made it converge.
-const EXACT_STEP_VIOLATION: f64 = 1e-3;
+/// Hessian itself ([`Run::exact_hessian_step`]). Chosen among 1e-3, 3e-2, 1e-1, 3e-1 and no
+/// limit on the benchmark and SSTO files at N = 25, 50, 100 (24 solves): the largest with
+/// no solve taking more iterations than at 1e-3 (446 iterations in all, 458 at 1e-3); at
+/// 1e-1 min-time-to-climb (N = 50) took 28 instead of 26, without a limit SSTO minimum time
+/// (N = 50) 22 instead of 19 (docs/performance.md, item 8).
+const EXACT_STEP_VIOLATION: f64 = 3e-2;
 
 /// d'Hd for the upper-triangle values `h` at (`rows`, `cols`).
 fn quadratic_form(rows: &[usize], cols: &[usize], h: &[f64], d: &[f64]) -> f64 {

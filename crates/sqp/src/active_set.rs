@@ -55,8 +55,8 @@ fn skipped_after(failures: usize) -> usize {
 enum Round {
     /// A KKT point of the whole QP.
     Solved(PredictedSolution),
-    /// Not one; the next working set to try, and the one with a single violated row added
-    /// (instead of all of them) when several were.
+    /// Not one; the next working set to try, and (for [`Factorization::InertiaCounted`])
+    /// the one with a single violated row added instead of all of them, when several were.
     Revise(Vec<bool>, Option<Vec<bool>>),
     /// The factorization or the refinement failed.
     Failed,
@@ -98,8 +98,6 @@ pub(crate) struct ActiveSetKkt {
     all_positions: Vec<usize>,
     /// The factorizations: `[Factorization::SignsForced, Factorization::InertiaCounted]`.
     factors: [Option<QDLDLFactorisation<f64>>; 2],
-    /// The one the current solve uses.
-    mode: Factorization,
 }
 
 /// How a KKT matrix is factorized and what it must show.
@@ -212,7 +210,6 @@ impl ActiveSetKkt {
             skip: 0,
             all_positions: (0..nnz).collect(),
             factors: [None, None],
-            mode: Factorization::SignsForced,
         }
     }
 
@@ -253,7 +250,8 @@ impl ActiveSetKkt {
         }
         self.replaced = None;
         let working = self.working.take()?;
-        let (result, working) = self.revised_solve(working, hessian, a, q, b);
+        let (result, working) =
+            self.revised_solve(Factorization::SignsForced, working, hessian, a, q, b);
         self.working = Some(working);
         if result.is_some() {
             self.failures = 0;
@@ -278,9 +276,8 @@ impl ActiveSetKkt {
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
-        self.mode = Factorization::InertiaCounted;
-        let (result, working) = self.revised_solve(predicted, hessian, a, q, b);
-        self.mode = Factorization::SignsForced;
+        let (result, working) =
+            self.revised_solve(Factorization::InertiaCounted, predicted, hessian, a, q, b);
         let result = result.filter(|s| accept(&s.step));
         if result.is_some() {
             self.replaced = self.working.replace(working);
@@ -299,6 +296,7 @@ impl ActiveSetKkt {
     /// working set.
     fn revised_solve(
         &mut self,
+        mode: Factorization,
         mut working: Vec<bool>,
         hessian: &[f64],
         a: &[f64],
@@ -308,7 +306,7 @@ impl ActiveSetKkt {
         self.load_hessian(hessian);
         let mut single = None;
         for _ in 0..WORKING_SET_ROUNDS {
-            match self.solve_on(&working, a, q, b) {
+            match self.solve_on(mode, &working, a, q, b) {
                 Round::Solved(s) => return (Some(s), working),
                 Round::Revise(w, one) => {
                     working = w;
@@ -319,8 +317,8 @@ impl ActiveSetKkt {
                 // Clarabel instead; there the fallback shuffled the SSTO solves' iterations,
                 // 38 -> 46 at N = 25, with no gain elsewhere)
                 Round::Failed => match single.take() {
-                    Some(w) if self.mode == Factorization::InertiaCounted => working = w,
-                    _ => break,
+                    Some(w) => working = w,
+                    None => break,
                 },
             }
         }
@@ -341,7 +339,14 @@ impl ActiveSetKkt {
 
     /// Writes the constraint block for `working` (rows in W: their coefficients and the dual
     /// regularization; rows outside: zeros and the diagonal -1), factorizes and solves.
-    fn solve_on(&mut self, working: &[bool], a: &[f64], q: &[f64], b: &[f64]) -> Round {
+    fn solve_on(
+        &mut self,
+        mode: Factorization,
+        working: &[bool],
+        a: &[f64],
+        q: &[f64],
+        b: &[f64],
+    ) -> Round {
         let (n, rows) = (self.n, self.rows);
         for ((&p, &r), &v) in self.a_position.iter().zip(&self.a_row).zip(a) {
             let v = if working[r] { v } else { 0.0 };
@@ -352,7 +357,7 @@ impl ActiveSetKkt {
             self.values[p] = if w { 0.0 } else { -1.0 };
             self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
         }
-        if !self.factorize() {
+        if !self.factorize(mode) {
             return Round::Failed;
         }
         let mut rhs = vec![0.0; n + rows];
@@ -364,11 +369,12 @@ impl ActiveSetKkt {
                 *r = br;
             }
         }
-        let Some(mut solution) = self.refined_solve(&rhs) else {
+        let Some(mut solution) = self.refined_solve(mode, &rhs) else {
             return Round::Failed;
         };
         let (step, z) = solution.split_at_mut(n);
-        match self.revision(working, step, z, a, b) {
+        let single_fallback = mode == Factorization::InertiaCounted;
+        match self.revision(working, step, z, a, b, single_fallback) {
             Some((w, one)) => Round::Revise(w, one),
             None => {
                 for (zr, &fixed) in z.iter_mut().zip(&self.fixed_upper).skip(self.equalities) {
@@ -383,13 +389,11 @@ impl ActiveSetKkt {
         }
     }
 
-    /// Numeric factorization of the regularized matrix in the current mode (symbolic on first
-    /// use); false on a zero pivot, or in [`Factorization::SignsForced`] a pivot of the wrong
+    /// Numeric factorization of the regularized matrix in `mode` (symbolic on first use); false on a zero pivot, or in [`Factorization::SignsForced`] a pivot of the wrong
     /// sign (QDLDL's dynamic regularization was needed), or in
     /// [`Factorization::InertiaCounted`] other than n positive pivots.
-    fn factorize(&mut self) -> bool {
+    fn factorize(&mut self, mode: Factorization) -> bool {
         let n = self.n;
-        let mode = self.mode;
         match &mut self.factors[mode as usize] {
             Some(f) => {
                 f.update_values(&self.all_positions, &self.regularized);
@@ -437,8 +441,8 @@ impl ActiveSetKkt {
 
     /// Solves K x = rhs with the regularized factors and iterative refinement against the
     /// unregularized K; `None` if the residual does not reach the tolerance.
-    fn refined_solve(&mut self, rhs: &[f64]) -> Option<Vec<f64>> {
-        let factor = self.factors[self.mode as usize].as_mut()?;
+    fn refined_solve(&mut self, mode: Factorization, rhs: &[f64]) -> Option<Vec<f64>> {
+        let factor = self.factors[mode as usize].as_mut()?;
         let scale = 1.0 + rhs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut x = rhs.to_vec();
         factor.solve(&mut x);
@@ -471,8 +475,8 @@ impl ActiveSetKkt {
     /// `None` if every row outside the working set holds (A d <= b) and every inequality
     /// multiplier in it is nonnegative, to the tolerance; otherwise the revised working set:
     /// without the rows of negative multipliers, with the violated rows (in place of their
-    /// partners); and, when several rows are violated, the same set with only the most
-    /// violated of them (relative to `1 + |b_r|`) added.
+    /// partners); and, if `single_fallback` and several rows are violated, the same set with
+    /// only the most violated of them (relative to `1 + |b_r|`) added.
     fn revision(
         &self,
         working: &[bool],
@@ -480,6 +484,7 @@ impl ActiveSetKkt {
         z: &[f64],
         a: &[f64],
         b: &[f64],
+        single_fallback: bool,
     ) -> Option<(Vec<bool>, Option<Vec<bool>>)> {
         let mut ad = vec![0.0; self.rows];
         for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
@@ -508,7 +513,7 @@ impl ActiveSetKkt {
         if !changed {
             return None;
         }
-        let single = (added.len() > 1).then(|| {
+        let single = (single_fallback && added.len() > 1).then(|| {
             let (worst, _) =
                 added
                     .iter()

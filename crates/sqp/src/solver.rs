@@ -398,7 +398,10 @@ impl<'a> Run<'a> {
                         for (v, &p) in self.user_hessian.iter().zip(&self.hessian_position) {
                             self.qp.hessian_values[p] += v;
                         }
-                        self.lagrangian_hessian.clone_from(&self.qp.hessian_values);
+                        if self.opt.exact_hessian_on_prediction && self.opt.qp_active_set_prediction
+                        {
+                            self.lagrangian_hessian.clone_from(&self.qp.hessian_values);
+                        }
                         let input = ConvexificationInput {
                             variables: self.st.variables,
                             iteration,

@@ -30,6 +30,26 @@ use crate::csc_layout::CscLayout;
 /// Static regularization of the factorized KKT matrix (primal +delta, dual -delta), removed
 /// by iterative refinement.
 const STATIC_REGULARIZATION: f64 = 1e-8;
+/// Inertia correction of the Lagrangian Hessian's QP (IPOPT's delta_w rule, Wächter &
+/// Biegler 2006, Sec. 3.1): when its factorization shows negative curvature on the working
+/// rows' null space, the Hessian gets `+ shift I`: first [`SHIFT_FIRST`], or a third of the
+/// last shift that gave the right inertia; then 8 times more, up to [`SHIFT_MAX`] and at most
+/// [`SHIFT_TRIES`] shifted factorizations per working set.
+const SHIFT_FIRST: f64 = 1e-4;
+/// Smallest shift (IPOPT's delta_w_min).
+const SHIFT_MIN: f64 = 1e-20;
+/// Growth of the shift between tries (IPOPT's kappa_w^+).
+const SHIFT_GROWTH: f64 = 8.0;
+/// Decrease of the last shift for the next QP (IPOPT's kappa_w^-).
+const SHIFT_DECREASE: f64 = 1.0 / 3.0;
+/// Largest shift (scaled units). Chosen on the benchmark and SSTO files at N = 25, 50, 100
+/// among 3e-4, 1e-3, 1e-2 and no limit: the largest with no solve taking more iterations
+/// than without the correction (docs/performance.md, speed-up 9); 3e-4 and 1e-3 give the
+/// same iterations. 1e-2 took orbit raising at N = 50 from 19 to 44 iterations and SSTO
+/// minimum fuel at N = 100 from 38 to 47; no limit orbit raising at N = 50 to 294.
+const SHIFT_MAX: f64 = 1e-3;
+/// Shifted factorizations per working set at most.
+const SHIFT_TRIES: usize = 4;
 /// Iterative refinement steps at most.
 const REFINEMENT_STEPS: usize = 10;
 /// Relative tolerance of the refined KKT residual, of the constraint rows outside the working
@@ -60,6 +80,9 @@ enum Round {
     Revise(Vec<bool>, Option<Vec<bool>>),
     /// The factorization or the refinement failed.
     Failed,
+    /// [`Factorization::InertiaCounted`]: factorized without a zero pivot but with fewer
+    /// than n positive pivots (negative curvature on the working rows' null space).
+    WrongInertia,
 }
 
 /// The working set and the KKT factorization for one QP layout.
@@ -98,6 +121,8 @@ pub(crate) struct ActiveSetKkt {
     all_positions: Vec<usize>,
     /// The factorizations: `[Factorization::SignsForced, Factorization::InertiaCounted]`.
     factors: [Option<QDLDLFactorisation<f64>>; 2],
+    /// Hessian shift of the last [`Factorization::InertiaCounted`] solution (0 if none).
+    last_shift: f64,
 }
 
 /// How a KKT matrix is factorized and what it must show.
@@ -116,6 +141,8 @@ enum Factorization {
 pub(crate) struct PredictedSolution {
     pub step: Vec<f64>,
     pub z: Vec<f64>,
+    /// Shift `delta` of the Hessian `P + delta I` the solution is for (inertia correction).
+    pub shift: f64,
 }
 
 impl ActiveSetKkt {
@@ -210,6 +237,7 @@ impl ActiveSetKkt {
             skip: 0,
             all_positions: (0..nnz).collect(),
             factors: [None, None],
+            last_shift: 0.0,
         }
     }
 
@@ -303,11 +331,29 @@ impl ActiveSetKkt {
         q: &[f64],
         b: &[f64],
     ) -> (Option<PredictedSolution>, Vec<bool>) {
-        self.load_hessian(hessian);
+        let mut shift = 0.0;
+        let mut shifts = 0;
+        self.load_hessian(hessian, shift);
         let mut single = None;
-        for _ in 0..WORKING_SET_ROUNDS {
-            match self.solve_on(mode, &working, a, q, b) {
-                Round::Solved(s) => return (Some(s), working),
+        let mut rounds = 0;
+        while rounds < WORKING_SET_ROUNDS {
+            let round = self.solve_on(mode, &working, a, q, b);
+            // negative curvature on the working rows' null space: the same working set with
+            // the Hessian shifted, while the shift stays small
+            if let Round::WrongInertia = round {
+                if let Some(next) = self.next_shift(shift, shifts) {
+                    (shift, shifts) = (next, shifts + 1);
+                    self.load_hessian(hessian, shift);
+                    continue;
+                }
+            }
+            rounds += 1;
+            match round {
+                Round::Solved(mut s) => {
+                    self.last_shift = shift;
+                    s.shift = shift;
+                    return (Some(s), working);
+                }
                 Round::Revise(w, one) => {
                     working = w;
                     single = one;
@@ -316,7 +362,7 @@ impl ActiveSetKkt {
                 // Hessian's QP, add only the most violated one (the convexified QP goes to
                 // Clarabel instead; there the fallback shuffled the SSTO solves' iterations,
                 // 38 -> 46 at N = 25, with no gain elsewhere)
-                Round::Failed => match single.take() {
+                Round::Failed | Round::WrongInertia => match single.take() {
                     Some(w) => working = w,
                     None => break,
                 },
@@ -325,15 +371,29 @@ impl ActiveSetKkt {
         (None, working)
     }
 
-    /// Writes the QP Hessian into the KKT values (the primal block, unchanged by the working
-    /// set) with its static regularization.
-    fn load_hessian(&mut self, hessian: &[f64]) {
+    /// The shift after `shift` ([`SHIFT_FIRST`] ... [`SHIFT_MAX`]), if `tries` shifted
+    /// factorizations leave room for another.
+    fn next_shift(&self, shift: f64, tries: usize) -> Option<f64> {
+        let next = if shift > 0.0 {
+            SHIFT_GROWTH * shift
+        } else if self.last_shift > 0.0 {
+            (SHIFT_DECREASE * self.last_shift).max(SHIFT_MIN)
+        } else {
+            SHIFT_FIRST
+        };
+        (tries < SHIFT_TRIES && next <= SHIFT_MAX).then_some(next)
+    }
+
+    /// Writes the QP Hessian plus `shift` I into the KKT values (the primal block, unchanged
+    /// by the working set) with its static regularization.
+    fn load_hessian(&mut self, hessian: &[f64], shift: f64) {
         for (&p, &v) in self.hessian_position.iter().zip(hessian) {
             self.values[p] = v;
             self.regularized[p] = v;
         }
         for &p in &self.diagonal_position[..self.n] {
-            self.regularized[p] += STATIC_REGULARIZATION;
+            self.values[p] += shift;
+            self.regularized[p] += shift + STATIC_REGULARIZATION;
         }
     }
 
@@ -358,7 +418,11 @@ impl ActiveSetKkt {
             self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
         }
         if !self.factorize(mode) {
-            return Round::Failed;
+            return if self.negative_curvature(mode) {
+                Round::WrongInertia
+            } else {
+                Round::Failed
+            };
         }
         let mut rhs = vec![0.0; n + rows];
         for (r, v) in rhs[..n].iter_mut().zip(q) {
@@ -384,7 +448,11 @@ impl ActiveSetKkt {
                 }
                 let z = z.to_vec();
                 solution.truncate(n);
-                Round::Solved(PredictedSolution { step: solution, z })
+                Round::Solved(PredictedSolution {
+                    step: solution,
+                    z,
+                    shift: 0.0,
+                })
             }
         }
     }
@@ -436,6 +504,16 @@ impl ActiveSetKkt {
                 Factorization::InertiaCounted => {
                     f.positive_inertia() == n && f.D.iter().all(|d| d.is_finite() && *d != 0.0)
                 }
+            })
+    }
+
+    /// After a refused [`Factorization::InertiaCounted`] factorization: true if it had no
+    /// zero pivot but fewer than n positive ones (the Hessian has negative curvature on the
+    /// null space of the working rows).
+    fn negative_curvature(&self, mode: Factorization) -> bool {
+        mode == Factorization::InertiaCounted
+            && self.factors[mode as usize].as_ref().is_some_and(|f| {
+                f.positive_inertia() < self.n && f.D.iter().all(|d| d.is_finite() && *d != 0.0)
             })
     }
 
@@ -688,6 +766,38 @@ mod tests {
         // a failed try leaves the prediction for the step's own QP, and is not a failure
         assert_eq!(kkt.working, Some(vec![true, true, false, false]));
         assert_eq!(kkt.failures, 0);
+    }
+
+    /// The example with P = diag(1, -1, c), c = -1 - 5e-5, and row 3 at d1 <= 5000: on the
+    /// working set {0, 1} (null space (1, 0, -1)) the reduced Hessian is 1 + c = -5e-5, so
+    /// the factorization has one positive pivot too few. With the first shift, delta = 1e-4,
+    /// it is 1 + c + 2 delta > 0 and the solution is that of P + delta I: d2 = 0.25,
+    /// d1 + d3 = 0.75 and (1 + delta) d1 - 1 = (c + delta) d3, so
+    /// d1 = (1 + 0.75 (c + delta)) / (1 + c + 2 delta) = 1666.9166..., inside row 3. With
+    /// c = -2 (reduced Hessian -1) no shift up to SHIFT_MAX helps, and the try is refused.
+    #[test]
+    fn slight_negative_curvature_is_shifted_away() {
+        let (mut kkt, _, a, q, mut b) = example();
+        b[3] = 5000.0;
+        kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4999.0]);
+        let c = -1.0 - 5e-5;
+        let s = kkt
+            .try_solve(&[1.0, -1.0, c], &a, &q, &b, |_| true)
+            .expect("shifted to the inertia of a minimizer");
+        let delta = SHIFT_FIRST;
+        assert_eq!(s.shift, delta);
+        let d1 = (1.0 + 0.75 * (c + delta)) / (1.0 + c + 2.0 * delta);
+        let expected = [d1, 0.25, 0.75 - d1];
+        for (d, e) in s.step.iter().zip(expected) {
+            assert!((d - e).abs() < 1e-8 * d1, "{:?} vs {expected:?}", s.step);
+        }
+        // the next try starts from a third of the shift that worked
+        assert_eq!(kkt.next_shift(0.0, 0), Some(delta / 3.0));
+        let (mut kkt, _, a, q, b) = example();
+        kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
+        assert!(kkt
+            .try_solve(&[1.0, -1.0, -2.0], &a, &q, &b, |_| true)
+            .is_none());
     }
 
     /// min 1/2 |d|^2 - d1 - d2 (unconstrained minimizer (1, 1)) subject to row A:

@@ -123,6 +123,18 @@ pub(crate) struct QpSolution {
     /// Solved with the Lagrangian Hessian itself in place of the convexified one
     /// ([`QpSubproblem::try_on_prediction`]).
     pub lagrangian_hessian: bool,
+    /// Shift `delta` of that Hessian, `H + delta I`, by the inertia correction (0 if none;
+    /// scaled units).
+    pub hessian_shift: f64,
+}
+
+impl QpSolution {
+    /// A step of the inertia-corrected Lagrangian Hessian (`H + delta I`, delta > 0) is kept
+    /// only whole (step length 1 or its second-order correction): cut back, such steps crept
+    /// (Goddard with the merit search: 250 steps of alpha 2e-3 to the iteration limit).
+    pub fn whole_step_only(&self) -> bool {
+        self.lagrangian_hessian && self.hessian_shift > 0.0
+    }
 }
 
 /// One Clarabel attempt of the retry ladder: its tolerances and whether each KKT solve is
@@ -438,6 +450,7 @@ impl QpSubproblem {
     fn predicted_solution(&self, p: PredictedSolution, lagrangian_hessian: bool) -> QpSolution {
         let (multipliers, bound_multipliers) = self.crate_multipliers(&p.z);
         QpSolution {
+            hessian_shift: p.shift,
             step: p.step,
             multipliers,
             bound_multipliers,
@@ -602,6 +615,7 @@ impl QpSubproblem {
             retry: None,
             predicted: false,
             lagrangian_hessian: false,
+            hessian_shift: 0.0,
         })
     }
 

@@ -1090,7 +1090,7 @@ impl<'a> Run<'a> {
                 penalty,
                 qp_iterations: qp_iterations + step.qp_iterations,
                 regularization: if sol.lagrangian_hessian {
-                    0.0
+                    sol.hessian_shift
                 } else {
                     report.regularization + shift
                 },
@@ -1149,8 +1149,9 @@ impl<'a> Run<'a> {
         let mut alpha = 1.0f64;
         let mut soc_qp_iterations = 0u32;
         let mut result = Err(LineSearchFailure::NoDecrease);
+        let whole_only = sol.whole_step_only();
         while alpha >= alpha_min {
-            if allow_shift && alpha < SHORT_STEP {
+            if (allow_shift && alpha < SHORT_STEP) || (whole_only && alpha < 1.0) {
                 result = Err(LineSearchFailure::TooShort);
                 break;
             }
@@ -1342,7 +1343,7 @@ impl<'a> Run<'a> {
                 }
             }
             alpha *= self.opt.backtracking_factor;
-            if allow_shift && alpha < SHORT_STEP && !all_failed {
+            if (allow_shift && alpha < SHORT_STEP && !all_failed) || sol.whole_step_only() {
                 break Err(LineSearchFailure::TooShort);
             }
             if alpha < self.opt.min_step {

@@ -114,7 +114,20 @@ enum Command {
     },
 }
 
+/// Makes the main thread one of rayon's global workers, so that a parallel map over the
+/// shooting intervals called from it does its share here and wakes one worker, instead of
+/// handing all the work to the pool and waiting (measured: 8-30% less solve time on the
+/// benchmark and SSTO files, docs/performance.md speed-up 10). Results are the same bit for
+/// bit: the intervals' results are collected by index.
+fn join_rayon_pool() {
+    // fails only if the global pool exists already, and then it is used as it is
+    let _ = rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global();
+}
+
 fn main() -> ExitCode {
+    join_rayon_pool();
     let cli = Cli::parse();
     let code = match cli.command {
         Command::Solve {

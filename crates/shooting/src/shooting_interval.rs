@@ -15,6 +15,7 @@
 //! parameter derivatives.
 
 use crate::model::OcpModel;
+use arrayvec::ArrayVec;
 use ascent_ode::{OdeSystem, RhsError, Scalar};
 
 /// Largest number of controls an interval supports (stack buffer size).
@@ -55,23 +56,26 @@ impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
         let np = self.model.parameter_dim();
         let tf = p[p.len() - 1];
         let params = &p[p.len() - 1 - np..p.len() - 1];
-        let mut u = [D::zero(); MAX_CONTROLS];
-        if self.piecewise_linear {
+        // piecewise-constant controls are the parameters themselves; interpolated ones go
+        // to a buffer of nu values (a zero-filled [D; MAX_CONTROLS] was 2.7 kB per call on
+        // second-order dual numbers, a visible share of the derivative pass)
+        let mut interpolated: ArrayVec<D, MAX_CONTROLS> = ArrayVec::new();
+        let u = if self.piecewise_linear {
             for i in 0..nu {
-                u[i] = p[i] + (p[nu + i] - p[i]) * sigma;
+                interpolated.push(p[i] + (p[nu + i] - p[i]) * sigma);
             }
+            &interpolated[..]
         } else {
-            u[..nu].copy_from_slice(&p[..nu]);
-        }
+            &p[..nu]
+        };
         let t = tf * (sigma * self.tau_length + self.tau_start);
         let rate = tf * self.tau_length;
-        self.model
-            .dynamics(t, &x[..nx], &u[..nu], params, &mut dx[..nx])?;
+        self.model.dynamics(t, &x[..nx], u, params, &mut dx[..nx])?;
         for d in dx[..nx].iter_mut() {
             *d *= rate;
         }
         if self.running() {
-            dx[nx] = self.model.running_cost(t, &x[..nx], &u[..nu], params) * rate;
+            dx[nx] = self.model.running_cost(t, &x[..nx], u, params) * rate;
         }
         Ok(())
     }

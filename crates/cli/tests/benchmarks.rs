@@ -61,6 +61,11 @@ fn brachistochrone_reaches_the_analytic_minimum_time() {
     let tf = number(&r, "final_time");
     assert!((tf - exact).abs() < 1e-4, "tf = {tf}, analytic {exact}");
     assert!((number(&r, "objective") - tf).abs() < 1e-12);
+    // Issue 5's goal: no more SQP iterations than IPOPT on the same transcription (CasADi +
+    // IPOPT, exact Hessian: 17 in the issue's measurement, 14 with
+    // validation/peers/casadi on this file, docs/performance.md)
+    let iterations = number(&r, "iterations");
+    assert!(iterations <= 14.0, "{iterations} SQP iterations, IPOPT 14");
     // Node and dense trajectories, with the boundary conditions met.
     let nodes = r["nodes"]["states"].as_array().unwrap();
     assert_eq!(nodes.len(), 51);
@@ -188,8 +193,20 @@ fn goddard_reaches_the_published_altitude() {
         (hf - 1.012836514).abs() < 1e-6 * 1.012836514,
         "h(tf) = {hf}, IPOPT on the same transcription 1.012836514"
     );
+    // Issue 5's goal: no more SQP iterations than IPOPT on the same transcription (22 in
+    // the issue's measurement, 26 with validation/peers/casadi on this file); the inertia
+    // correction of the Lagrangian Hessian's QP (docs/sqp.md) takes it from 27 to 15
+    let iterations = number(&r, "iterations");
+    assert!(
+        iterations <= 22.0,
+        "{iterations} SQP iterations, IPOPT 22-26"
+    );
     let history = r["history"].as_array().unwrap();
     assert!(history.iter().any(|h| h["lagrangian_hessian"] == true));
+    // some of those steps were inertia-corrected (a shift delta > 0 in their regularization)
+    assert!(history
+        .iter()
+        .any(|h| h["lagrangian_hessian"] == true && number(h, "regularization") > 0.0));
     // the last step is Newton's: its KKT error is quadratic in the one before
     let error = |h: &Value| number(h, "constraint_violation").max(number(h, "stationarity"));
     let (before, last) = (&history[history.len() - 2], &history[history.len() - 1]);

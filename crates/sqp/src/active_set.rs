@@ -137,6 +137,17 @@ enum Factorization {
     InertiaCounted = 1,
 }
 
+/// What a numeric factorization of the KKT matrix shows.
+enum Pivots {
+    /// The pivots [`Factorization`] asks for.
+    Accepted,
+    /// [`Factorization::InertiaCounted`] without a zero pivot but with fewer than n positive
+    /// pivots: negative curvature on the null space of the working rows.
+    WrongInertia,
+    /// A zero pivot, wrong signs, or too many positive pivots.
+    Refused,
+}
+
 /// A QP solution found on the working set: step and multipliers in Clarabel's convention.
 pub(crate) struct PredictedSolution {
     pub step: Vec<f64>,
@@ -417,12 +428,10 @@ impl ActiveSetKkt {
             self.values[p] = if w { 0.0 } else { -1.0 };
             self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
         }
-        if !self.factorize(mode) {
-            return if self.negative_curvature(mode) {
-                Round::WrongInertia
-            } else {
-                Round::Failed
-            };
+        match self.factorize(mode) {
+            Pivots::Accepted => {}
+            Pivots::WrongInertia => return Round::WrongInertia,
+            Pivots::Refused => return Round::Failed,
         }
         let mut rhs = vec![0.0; n + rows];
         for (r, v) in rhs[..n].iter_mut().zip(q) {
@@ -457,16 +466,18 @@ impl ActiveSetKkt {
         }
     }
 
-    /// Numeric factorization of the regularized matrix in `mode` (symbolic on first use); false on a zero pivot, or in [`Factorization::SignsForced`] a pivot of the wrong
-    /// sign (QDLDL's dynamic regularization was needed), or in
-    /// [`Factorization::InertiaCounted`] other than n positive pivots.
-    fn factorize(&mut self, mode: Factorization) -> bool {
+    /// Numeric factorization of the regularized matrix in `mode` (symbolic on first use).
+    /// Refused on a zero pivot, in [`Factorization::SignsForced`] on a pivot of the wrong
+    /// sign (QDLDL's dynamic regularization was needed), in
+    /// [`Factorization::InertiaCounted`] on more than n positive pivots; fewer than n there
+    /// is [`Pivots::WrongInertia`].
+    fn factorize(&mut self, mode: Factorization) -> Pivots {
         let n = self.n;
         match &mut self.factors[mode as usize] {
             Some(f) => {
                 f.update_values(&self.all_positions, &self.regularized);
                 if f.refactor().is_err() {
-                    return false;
+                    return Pivots::Refused;
                 }
             }
             None => {
@@ -493,28 +504,28 @@ impl ActiveSetKkt {
                 };
                 match QDLDLFactorisation::new(&k, Some(settings)) {
                     Ok(f) => self.factors[mode as usize] = Some(f),
-                    Err(_) => return false,
+                    Err(_) => return Pivots::Refused,
                 }
             }
         }
-        self.factors[mode as usize]
-            .as_ref()
-            .is_some_and(|f| match mode {
-                Factorization::SignsForced => f.regularize_count() == 0,
-                Factorization::InertiaCounted => {
-                    f.positive_inertia() == n && f.D.iter().all(|d| d.is_finite() && *d != 0.0)
+        let Some(f) = self.factors[mode as usize].as_ref() else {
+            return Pivots::Refused;
+        };
+        match mode {
+            Factorization::SignsForced if f.regularize_count() == 0 => Pivots::Accepted,
+            Factorization::SignsForced => Pivots::Refused,
+            Factorization::InertiaCounted => {
+                if !f.D.iter().all(|d| d.is_finite() && *d != 0.0) {
+                    Pivots::Refused
+                } else if f.positive_inertia() == n {
+                    Pivots::Accepted
+                } else if f.positive_inertia() < n {
+                    Pivots::WrongInertia
+                } else {
+                    Pivots::Refused
                 }
-            })
-    }
-
-    /// After a refused [`Factorization::InertiaCounted`] factorization: true if it had no
-    /// zero pivot but fewer than n positive ones (the Hessian has negative curvature on the
-    /// null space of the working rows).
-    fn negative_curvature(&self, mode: Factorization) -> bool {
-        mode == Factorization::InertiaCounted
-            && self.factors[mode as usize].as_ref().is_some_and(|f| {
-                f.positive_inertia() < self.n && f.D.iter().all(|d| d.is_finite() && *d != 0.0)
-            })
+            }
+        }
     }
 
     /// Solves K x = rhs with the regularized factors and iterative refinement against the

@@ -1277,6 +1277,7 @@ impl<'a> Run<'a> {
         let mut last_failure: Option<(Vec<f64>, String)> = None;
         let mut all_failed = true;
         let mut soc_qp_iterations = 0u32;
+        let whole_only = sol.whole_step_only();
         let result = loop {
             let xt = self.trial_point(&point.x, &sol.step, alpha);
             match self.evaluate(&xt) {
@@ -1343,7 +1344,7 @@ impl<'a> Run<'a> {
                 }
             }
             alpha *= self.opt.backtracking_factor;
-            if (allow_shift && alpha < SHORT_STEP && !all_failed) || sol.whole_step_only() {
+            if (allow_shift && alpha < SHORT_STEP && !all_failed) || whole_only {
                 break Err(LineSearchFailure::TooShort);
             }
             if alpha < self.opt.min_step {

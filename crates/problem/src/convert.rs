@@ -9,7 +9,7 @@ use ascent_shooting::{
     Bounds, ControlParameterization, FinalTime, InitialGuess, OcpBounds, OptimalControlProblem,
     Scaling, SolveOptions, TranscriptionOptions,
 };
-use ascent_sqp::{Globalization, HessianMode, SqpOptions};
+use ascent_sqp::{Globalization, HessianMode, InitialMultipliers, SqpOptions};
 
 use crate::compile::{Compiler, Names, TableRef, RESERVED};
 use crate::error::{with_column, InputError};
@@ -937,6 +937,10 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         qp_iterative_refinement: s.qp_iterative_refinement,
         qp_active_set_prediction: s.qp_active_set_prediction,
         exact_hessian_on_prediction: s.exact_hessian_on_prediction,
+        initial_multipliers: match s.initial_multipliers {
+            InitialMultipliersSpec::IdentityQp => InitialMultipliers::IdentityQp,
+            InitialMultipliersSpec::LeastSquares => InitialMultipliers::LeastSquares,
+        },
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,
         ..Default::default()

@@ -358,6 +358,17 @@ pub enum GlobalizationSpec {
     Merit,
 }
 
+/// Multiplier estimates of the first exact Hessian.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialMultipliersSpec {
+    /// The identity-Hessian QP's multipliers (default).
+    #[default]
+    IdentityQp,
+    /// IPOPT's least-squares estimate on the equality rows.
+    LeastSquares,
+}
+
 /// The `solver` section.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -387,6 +398,8 @@ pub struct SolverSpec {
     /// itself on the predicted active set first (accepted with the inertia of a minimizer;
     /// default true, docs/sqp.md).
     pub exact_hessian_on_prediction: bool,
+    /// Multiplier estimates of the first exact Hessian (default identity-qp, docs/sqp.md).
+    pub initial_multipliers: InitialMultipliersSpec,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -406,6 +419,7 @@ impl Default for SolverSpec {
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
+            initial_multipliers: InitialMultipliersSpec::IdentityQp,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

@@ -147,6 +147,18 @@ fn wrong_types() {
         "solver.exact_hessian_on_prediction",
         &["invalid type", "boolean"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"initial_multipliers\": \"zero\"}, \"objective\": {",
+        "solver.initial_multipliers",
+        &["unknown variant `zero`", "identity-qp", "least-squares"],
+    );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"initial_multipliers\": \"least-squares\", \"qp_active_set_prediction\": false}, \"objective\": {",
+        "solver (options.initial_multipliers)",
+        &["qp_active_set_prediction"],
+    );
 }
 
 #[test]

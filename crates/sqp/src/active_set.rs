@@ -138,6 +138,7 @@ enum Factorization {
 }
 
 /// What a numeric factorization of the KKT matrix shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Pivots {
     /// The pivots [`Factorization`] asks for.
     Accepted,
@@ -270,6 +271,55 @@ impl ActiveSetKkt {
             }
         }
         self.working = Some(working);
+    }
+
+    /// Without a prediction, a working set from the QP's data alone: the equality rows, the
+    /// fixed variables' upper rows and the inequality rows active or violated at `d = 0`
+    /// (`b_r <= 0`; of two rows on one variable or constraint, the more violated one).
+    pub fn seed(&mut self, b: &[f64]) {
+        if self.working.is_some() {
+            return;
+        }
+        let mut working: Vec<bool> = (0..self.rows)
+            .map(|r| {
+                r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && b[r] <= 0.0)
+            })
+            .collect();
+        for r in 0..self.rows {
+            if let Some(o) = self.partner[r] {
+                if working[r] && working[o] && !self.fixed_upper[r] && !self.fixed_upper[o] {
+                    working[if b[r] <= b[o] { o } else { r }] = false;
+                }
+            }
+        }
+        self.working = Some(working);
+    }
+
+    /// Least-squares multiplier estimates (IPOPT's initial multipliers, Waechter & Biegler
+    /// 2006, Sec. 3.6): `z` of `[P A_E'; A_E 0] [d; z] = [-q; 0]` on the equality rows and
+    /// the fixed variables' rows (with `P = I`, the `z` minimizing `|q + A_E' z|`), zero for
+    /// the other rows; `None` if the factorization or the refinement fails.
+    pub fn least_squares_multipliers(
+        &mut self,
+        hessian: &[f64],
+        a: &[f64],
+        q: &[f64],
+    ) -> Option<Vec<f64>> {
+        let mode = Factorization::SignsForced;
+        let working: Vec<bool> = (0..self.rows)
+            .map(|r| r < self.equalities || self.fixed_upper[r])
+            .collect();
+        self.load_hessian(hessian, 0.0);
+        self.load_working_set(&working, a);
+        if self.factorize(mode) != Pivots::Accepted {
+            return None;
+        }
+        let mut rhs = vec![0.0; self.n + self.rows];
+        for (r, v) in rhs[..self.n].iter_mut().zip(q) {
+            *r = -v;
+        }
+        let mut solution = self.refined_solve(mode, &rhs)?;
+        Some(solution.split_off(self.n))
     }
 
     /// Solves the QP `min 1/2 d'Pd + q'd, A d + s = b` on the working set, revising it up
@@ -408,8 +458,22 @@ impl ActiveSetKkt {
         }
     }
 
-    /// Writes the constraint block for `working` (rows in W: their coefficients and the dual
-    /// regularization; rows outside: zeros and the diagonal -1), factorizes and solves.
+    /// Writes the constraint block for `working`: rows in W their coefficients and the dual
+    /// regularization, rows outside zeros and the diagonal -1.
+    fn load_working_set(&mut self, working: &[bool], a: &[f64]) {
+        for ((&p, &r), &v) in self.a_position.iter().zip(&self.a_row).zip(a) {
+            let v = if working[r] { v } else { 0.0 };
+            self.values[p] = v;
+            self.regularized[p] = v;
+        }
+        for (&p, &w) in self.diagonal_position[self.n..].iter().zip(working) {
+            self.values[p] = if w { 0.0 } else { -1.0 };
+            self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
+        }
+    }
+
+    /// Writes the constraint block for `working` ([`Self::load_working_set`]), factorizes
+    /// and solves.
     fn solve_on(
         &mut self,
         mode: Factorization,
@@ -419,15 +483,7 @@ impl ActiveSetKkt {
         b: &[f64],
     ) -> Round {
         let (n, rows) = (self.n, self.rows);
-        for ((&p, &r), &v) in self.a_position.iter().zip(&self.a_row).zip(a) {
-            let v = if working[r] { v } else { 0.0 };
-            self.values[p] = v;
-            self.regularized[p] = v;
-        }
-        for (&p, &w) in self.diagonal_position[n..].iter().zip(working) {
-            self.values[p] = if w { 0.0 } else { -1.0 };
-            self.regularized[p] = self.values[p] - STATIC_REGULARIZATION;
-        }
+        self.load_working_set(working, a);
         match self.factorize(mode) {
             Pivots::Accepted => {}
             Pivots::WrongInertia => return Round::WrongInertia,
@@ -675,6 +731,38 @@ mod tests {
             assert!((d - e).abs() < 1e-12, "{:?}", s.step);
         }
         for (z, e) in s.z.iter().zip([0.125, 1.625, 0.0, 0.0]) {
+            assert!((z - e).abs() < 1e-12, "{:?}", s.z);
+        }
+    }
+
+    #[test]
+    fn least_squares_multipliers_minimize_the_lagrangian_gradient() {
+        let (mut kkt, p, a, q, _) = example();
+        // one equality row a = (1, 1, 1): z = -a'q / a'a = 1 (Clarabel's sign, P d + q + A'z
+        // = 0), the inequality rows 0
+        let z = kkt
+            .least_squares_multipliers(&p, &a, &q)
+            .expect("one independent row");
+        for (z, e) in z.iter().zip([1.0, 0.0, 0.0, 0.0]) {
+            assert!((z - e).abs() < 1e-12, "{z:?}");
+        }
+    }
+
+    #[test]
+    fn seeded_working_set_holds_the_rows_active_at_the_start() {
+        let (mut kkt, p, a, q, mut b) = example();
+        // row 1 (d1 <= 0) active at d = 0, its partner row 2 (-d1 <= 10) not: the seed is
+        // the right working set and the first solve is the QP's solution
+        b[1] = 0.0;
+        kkt.seed(&b);
+        let s = kkt
+            .solve(&p, &a, &q, &b)
+            .expect("the seed is the active set");
+        // min 1/2|d|^2 + q'd, d0 + d1 + d2 = 1, d1 = 0: d = (1, 0, 0), z = (0, 2, 0, 0)
+        for (d, e) in s.step.iter().zip([1.0, 0.0, 0.0]) {
+            assert!((d - e).abs() < 1e-12, "{:?}", s.step);
+        }
+        for (z, e) in s.z.iter().zip([0.0, 2.0, 0.0, 0.0]) {
             assert!((z - e).abs() < 1e-12, "{:?}", s.z);
         }
     }

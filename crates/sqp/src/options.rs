@@ -27,6 +27,19 @@ pub enum Globalization {
     FilterLineSearch,
 }
 
+/// Where the multiplier estimates of the first exact Hessian come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InitialMultipliers {
+    /// The multipliers of the QP with an identity Hessian at the starting point (a
+    /// projected-gradient step), solved by Clarabel.
+    IdentityQp,
+    /// The least-squares estimate on the equality rows (IPOPT's initial multipliers:
+    /// `z` minimizing `|grad f + A_E' z|`, one KKT factorization), with the inequality
+    /// multipliers zero; the first QP is then solved first on the working set of the rows
+    /// active at the starting point. Needs `qp_active_set_prediction`.
+    LeastSquares,
+}
+
 /// Options of the SQP solver. All tolerances are dimensionless unless stated; the
 /// constraint tolerance is in the units of the constraints.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,6 +111,9 @@ pub struct SqpOptions {
     /// with the inertia of a minimizer, in the local phase (docs/sqp.md; default true).
     /// Needs `qp_active_set_prediction`.
     pub exact_hessian_on_prediction: bool,
+    /// Multiplier estimates of the first exact Hessian (default
+    /// [`InitialMultipliers::IdentityQp`]).
+    pub initial_multipliers: InitialMultipliers,
 }
 
 impl Default for SqpOptions {
@@ -129,6 +145,7 @@ impl Default for SqpOptions {
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
+            initial_multipliers: InitialMultipliers::IdentityQp,
         }
     }
 }
@@ -205,6 +222,15 @@ impl SqpOptions {
             return Err(InputError::new(
                 "options.qp_max_iterations",
                 "= 0; allow at least one Clarabel iteration (default 200)",
+            ));
+        }
+        if self.initial_multipliers == InitialMultipliers::LeastSquares
+            && !self.qp_active_set_prediction
+        {
+            return Err(InputError::new(
+                "options.initial_multipliers",
+                "= least-squares needs the active-set solver: set qp_active_set_prediction to \
+                 true, or use the identity-QP estimate",
             ));
         }
         if self.verbosity > 2 {

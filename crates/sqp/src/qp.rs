@@ -439,6 +439,28 @@ impl QpSubproblem {
         Some(self.predicted_solution(p, true))
     }
 
+    /// Least-squares multiplier estimates with the current Hessian values and linearization
+    /// ([`ActiveSetKkt::least_squares_multipliers`]), in the crate's convention (constraint
+    /// multipliers, bound multipliers); `None` without the active-set solver or when its
+    /// factorization fails.
+    pub fn least_squares_multipliers(&mut self) -> Option<(Vec<f64>, Vec<f64>)> {
+        let kkt = self.active_set.as_mut()?;
+        let z = kkt.least_squares_multipliers(
+            &self.hessian_values,
+            &self.a_plain.values,
+            &self.q_plain,
+        )?;
+        Some(self.crate_multipliers(&z))
+    }
+
+    /// Without a prediction, seeds the active-set solver's working set from the current
+    /// linearization ([`ActiveSetKkt::seed`]).
+    pub fn seed_prediction(&mut self) {
+        if let Some(kkt) = self.active_set.as_mut() {
+            kkt.seed(&self.b_plain);
+        }
+    }
+
     /// Restores the prediction from before the last accepted [`Self::try_on_prediction`].
     pub fn revert_prediction(&mut self) {
         if let Some(kkt) = self.active_set.as_mut() {

@@ -14,7 +14,7 @@ use crate::filter::{Acceptance, Filter};
 use crate::kkt::kkt_errors;
 use crate::log::{format_record, LogSink, HEADER};
 use crate::merit::{merit, violation_l1};
-use crate::options::{Globalization, HessianMode, SqpOptions};
+use crate::options::{Globalization, HessianMode, InitialMultipliers, SqpOptions};
 use crate::problem::{InputError, Nlp, NlpStructure};
 use crate::qp::{QpKind, QpOutcome, QpSolution, QpSubproblem};
 use crate::result::{
@@ -444,9 +444,10 @@ impl<'a> Run<'a> {
         result
     }
 
-    /// Multiplier estimates for the first exact Hessian: the multipliers of the QP with
-    /// an identity Hessian at the starting point (a projected-gradient step). Left at
-    /// zero if that QP is not solved.
+    /// Multiplier estimates for the first exact Hessian ([`InitialMultipliers`]): the
+    /// least-squares estimate, or the multipliers of the QP with an identity Hessian at the
+    /// starting point (a projected-gradient step), which is also the fallback when the
+    /// least-squares factorization fails. Left at zero if that QP is not solved.
     fn initial_multipliers(
         &mut self,
         point: &Point,
@@ -466,6 +467,14 @@ impl<'a> Run<'a> {
         self.exact_qp = false;
         self.set_qp_linearization(gradient, &point.constraints, &point.x);
         self.timings.qp_setup += t.elapsed().as_secs_f64();
+        if self.opt.initial_multipliers == InitialMultipliers::LeastSquares {
+            if let Some((l, n)) = self.qp.least_squares_multipliers() {
+                lambda.copy_from_slice(&l);
+                nu.copy_from_slice(&n);
+                self.qp.seed_prediction();
+                return;
+            }
+        }
         if let QpOutcome::Solved(s) = self.solve_qp(QpKind::Plain) {
             lambda.copy_from_slice(&s.multipliers);
             nu.copy_from_slice(&s.bound_multipliers);

@@ -4,7 +4,9 @@
 
 mod common;
 
-use ascent_sqp::{Globalization, HessianMode, Sqp, SqpOptions, SqpResult, SqpStatus};
+use ascent_sqp::{
+    Globalization, HessianMode, InitialMultipliers, Sqp, SqpOptions, SqpResult, SqpStatus,
+};
 use common::hs_problems::{hock_schittkowski_problems, HsProblem};
 use common::DenseAdNlp;
 
@@ -286,4 +288,32 @@ fn block_bfgs_on_block_separable_problems() {
             p.name
         );
     }
+}
+
+/// IPOPT's least-squares initial multipliers (`initial_multipliers = LeastSquares`) in place
+/// of the identity-Hessian QP's reach every published optimum as well.
+#[test]
+fn hock_schittkowski_with_least_squares_initial_multipliers() {
+    let results = run_set_with(&SqpOptions {
+        initial_multipliers: InitialMultipliers::LeastSquares,
+        ..SqpOptions::default()
+    });
+    assert!(results.len() >= 15);
+    let total: usize = results.iter().map(|(_, r)| r.iterations).sum();
+    println!("least-squares initial multipliers: {total} iterations");
+}
+
+/// The least-squares estimate needs the active-set solver's factorization; without it the
+/// options are refused with the field named.
+#[test]
+fn least_squares_initial_multipliers_need_the_active_set_solver() {
+    let e = SqpOptions {
+        initial_multipliers: InitialMultipliers::LeastSquares,
+        qp_active_set_prediction: false,
+        ..SqpOptions::default()
+    }
+    .validate()
+    .unwrap_err();
+    assert_eq!(e.field, "options.initial_multipliers");
+    assert!(e.message.contains("qp_active_set_prediction"), "{e}");
 }

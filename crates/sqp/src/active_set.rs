@@ -63,6 +63,14 @@ const PREDICTION_TOLERANCE: f64 = 1e-10;
 /// brachistochrone's 9 of 20 became 19 of 20 (docs/performance.md, speed-up 7).
 const WORKING_SET_ROUNDS: usize = 15;
 
+/// Rounds for a working set seeded from the rows active at the starting point
+/// ([`ActiveSetKkt::seed`]), where no QP has predicted it. Measured with least-squares
+/// initial multipliers: the brachistochrone file's seed is its first QP's active set (1
+/// round), min-time-to-climb's and Goddard's fail at rounds 2 and 3, and Bryson-Denham's
+/// wanders through all 15 rounds without a solution (its state-constrained arc) before
+/// Clarabel solves it: 3 rounds change no result and spare Bryson-Denham 12 factorizations.
+const SEEDED_ROUNDS: usize = 3;
+
 /// QPs sent to Clarabel without a try after `failures` consecutive failed predictions:
 /// none after up to three, then 1, 2 and at most 3 (a degenerate active set, as on
 /// Goddard's burnout arc, fails every time; a try costs about as much as three or four of
@@ -113,6 +121,9 @@ pub(crate) struct ActiveSetKkt {
     working: Option<Vec<bool>>,
     /// The prediction an accepted [`Self::try_solve`] replaced, until the next solve.
     replaced: Option<Vec<bool>>,
+    /// The working set is a [`Self::seed`], not a previous QP's active set: its solve gets
+    /// [`SEEDED_ROUNDS`] rounds.
+    seeded: bool,
     /// Consecutive QPs the prediction failed on, and the QPs still to skip before the next
     /// try ([`skipped_after`]).
     failures: usize,
@@ -245,6 +256,7 @@ impl ActiveSetKkt {
             fixed_lower,
             working: None,
             replaced: None,
+            seeded: false,
             failures: 0,
             skip: 0,
             all_positions: (0..nnz).collect(),
@@ -257,6 +269,7 @@ impl ActiveSetKkt {
     /// row whose multiplier exceeds its slack (of two rows on one variable or constraint, the
     /// one with the larger multiplier; of a fixed variable, its upper row).
     pub fn predict(&mut self, z: &[f64], s: &[f64]) {
+        self.seeded = false;
         let mut working: Vec<bool> = (0..self.rows)
             .map(|r| {
                 r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && z[r] > s[r])
@@ -293,6 +306,7 @@ impl ActiveSetKkt {
             }
         }
         self.working = Some(working);
+        self.seeded = true;
     }
 
     /// Least-squares multiplier estimates (IPOPT's initial multipliers, Waechter & Biegler
@@ -339,8 +353,20 @@ impl ActiveSetKkt {
         }
         self.replaced = None;
         let working = self.working.take()?;
-        let (result, working) =
-            self.revised_solve(Factorization::SignsForced, working, hessian, a, q, b);
+        let rounds = if std::mem::take(&mut self.seeded) {
+            SEEDED_ROUNDS
+        } else {
+            WORKING_SET_ROUNDS
+        };
+        let (result, working) = self.revised_solve(
+            Factorization::SignsForced,
+            working,
+            rounds,
+            hessian,
+            a,
+            q,
+            b,
+        );
         self.working = Some(working);
         if result.is_some() {
             self.failures = 0;
@@ -365,8 +391,15 @@ impl ActiveSetKkt {
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
-        let (result, working) =
-            self.revised_solve(Factorization::InertiaCounted, predicted, hessian, a, q, b);
+        let (result, working) = self.revised_solve(
+            Factorization::InertiaCounted,
+            predicted,
+            WORKING_SET_ROUNDS,
+            hessian,
+            a,
+            q,
+            b,
+        );
         let result = result.filter(|s| accept(&s.step));
         if result.is_some() {
             self.replaced = self.working.replace(working);
@@ -381,12 +414,15 @@ impl ActiveSetKkt {
         }
     }
 
-    /// The working-set rounds from `working`; the solution if one is found, and the last
-    /// working set.
+    /// At most `max_rounds` working-set rounds from `working`; the solution if one is found,
+    /// and the last working set. (The QP's four arrays stay separate arguments, as in
+    /// [`Self::solve`].)
+    #[allow(clippy::too_many_arguments)]
     fn revised_solve(
         &mut self,
         mode: Factorization,
         mut working: Vec<bool>,
+        max_rounds: usize,
         hessian: &[f64],
         a: &[f64],
         q: &[f64],
@@ -397,7 +433,7 @@ impl ActiveSetKkt {
         self.load_hessian(hessian, shift);
         let mut single = None;
         let mut rounds = 0;
-        while rounds < WORKING_SET_ROUNDS {
+        while rounds < max_rounds {
             let round = self.solve_on(mode, &working, a, q, b);
             // negative curvature on the working rows' null space: the same working set with
             // the Hessian shifted, while the shift stays small

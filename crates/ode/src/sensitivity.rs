@@ -6,7 +6,7 @@
 //! For a free final time with a time-dependent right-hand side, scale time into the dynamics
 //! (`dx/dtau = T f(tau T, x, p)`, T a parameter) so that T enters as a parameter.
 
-use num_dual::{Dual2_64, Dual64, HyperDual64};
+use num_dual::{Dual2_64, Dual64, DualSVec64, HyperDual64};
 
 use crate::second_order_dual::SecondOrderDual;
 
@@ -160,6 +160,19 @@ impl StepSequence {
         let nx = x0.len();
         let nz = nx + p.len() + 1;
         check_selection(selected, nz)?;
+        let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
+        macro_rules! vector_pass {
+            ($($m:literal)*) => {
+                match inputs.len() {
+                    $($m => Some(self.first_order_vector::<S, $m>(system, t0, length, x0, p, &inputs)?),)*
+                    _ => None,
+                }
+            };
+        }
+        if let Some(s) = vector_pass!(1 2 3 4 5 6 7 8 9 10 11 12) {
+            check_finite(&s.jacobian.data, t0 + length, &s.x_end)?;
+            return Ok(s);
+        }
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut x_end = Vec::new();
         for j in (0..nz).filter(|&j| selected[j]) {
@@ -177,6 +190,42 @@ impl StepSequence {
         }
         check_finite(&jacobian.data, t0 + length, &x_end)?;
         Ok(FirstOrderSensitivity { x_end, jacobian })
+    }
+
+    /// The first-order pass on num-dual's [`DualSVec64<M>`], `M` = number of selected
+    /// inputs (`inputs`, their indices in `(x0, p, length)`): one pass for the whole
+    /// Jacobian instead of one [`Dual64`] pass per input.
+    fn first_order_vector<S: OdeSystem, const M: usize>(
+        &self,
+        system: &S,
+        t0: f64,
+        length: f64,
+        x0: &[f64],
+        p: &[f64],
+        inputs: &[usize],
+    ) -> Result<FirstOrderSensitivity, IntegrationError> {
+        let nx = x0.len();
+        let nz = nx + p.len() + 1;
+        let (xs, ps, len) = seeded(x0, p, length, |i, v| {
+            let x = DualSVec64::<M>::from_re(v);
+            match inputs.iter().position(|&j| j == i) {
+                Some(d) => x.derivative(d),
+                None => x,
+            }
+        });
+        let end = self.propagate(system, t0, len, &xs, &ps)?;
+        let mut jacobian = DenseMatrix::zeros(nx, nz);
+        for (k, e) in end.iter().enumerate() {
+            if let Some(g) = e.eps.0.as_ref() {
+                for (d, &j) in inputs.iter().enumerate() {
+                    jacobian.set(k, j, g[d]);
+                }
+            }
+        }
+        Ok(FirstOrderSensitivity {
+            x_end: end.iter().map(|e| e.re).collect(),
+            jacobian,
+        })
     }
 
     /// End state, Jacobian and the Hessian of `sum_k weights_k x_end_k` with respect to

@@ -33,6 +33,22 @@ impl OdeSystem for LinearSystem {
     }
 }
 
+/// x' = A x + B (p_0 + ... + p_11): 16 inputs, more than one vector pass takes.
+struct ManyParameters;
+
+impl OdeSystem for ManyParameters {
+    fn state_dim(&self) -> usize {
+        3
+    }
+    fn parameter_dim(&self) -> usize {
+        12
+    }
+    fn rhs<D: Scalar>(&self, t: D, x: &[D], p: &[D], dx: &mut [D]) -> Result<(), RhsError> {
+        let sum = p.iter().skip(1).fold(p[0], |a, &v| a + v);
+        LinearSystem.rhs(t, x, &[sum], dx)
+    }
+}
+
 fn a_matrix() -> DMatrix<f64> {
     DMatrix::from_fn(3, 3, |i, j| A[i][j])
 }
@@ -43,6 +59,47 @@ fn tight() -> Method {
         atol: 1e-12,
         ..Default::default()
     })
+}
+
+/// The Jacobian of 16 inputs (one `Dual64` pass per input) and of 12 selected ones (one
+/// vector pass) against the analytic d x(t)/dp_k = A^-1 (expm(A t) - I) B of every p_k.
+#[test]
+fn jacobian_of_many_inputs_with_and_without_the_vector_pass() {
+    let x0 = [1.0, -0.5, 2.0];
+    let p: Vec<f64> = (0..12).map(|k| 0.05 * k as f64).collect();
+    let t = 1.8;
+    let a = a_matrix();
+    let phi = (a.clone() * t).exp();
+    let b = DVector::from_column_slice(&B);
+    let dp = a.try_inverse().unwrap() * (&phi - DMatrix::identity(3, 3)) * &b;
+    let steps = StepSequence::uniform(Method::Rk4 { steps: 400 }.tableau(), 400);
+    let all = steps.first_order(&ManyParameters, 0.0, t, &x0, &p).unwrap();
+    let mut selected = vec![true; 16];
+    selected[0] = false;
+    selected[14] = false;
+    selected[15] = false;
+    let some = steps
+        .first_order_selected(&ManyParameters, 0.0, t, &x0, &p, &selected)
+        .unwrap();
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!((all.jacobian.get(i, j) - phi[(i, j)]).abs() < 1e-9, "phi");
+        }
+        for k in 0..12 {
+            assert!(
+                (all.jacobian.get(i, 3 + k) - dp[i]).abs() < 1e-9,
+                "d/dp_{k}"
+            );
+        }
+        for (j, &on) in selected.iter().enumerate() {
+            let expect = if on { all.jacobian.get(i, j) } else { 0.0 };
+            assert!(
+                (some.jacobian.get(i, j) - expect).abs() < 1e-14,
+                "column {j}"
+            );
+        }
+        assert_eq!(some.x_end[i], all.x_end[i]);
+    }
 }
 
 #[test]

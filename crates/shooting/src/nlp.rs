@@ -59,6 +59,10 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         Ok(self.physical_objective() / self.scaling.objective)
     }
 
+    fn hessian_expected(&mut self, expected: bool) {
+        self.hessian_expected = expected;
+    }
+
     fn gradient(&mut self, x: &[f64], gradient: &mut [f64]) -> Result<(), EvalError> {
         self.ensure_jacobians(x)?;
         gradient.iter_mut().for_each(|g| *g = 0.0);

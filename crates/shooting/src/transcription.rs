@@ -55,6 +55,9 @@ pub struct Transcription<'a, M: OcpModel> {
     /// Compute the interval second derivatives together with the Jacobians (one pass), for
     /// an exact-Hessian solve that asks for both at every accepted iterate.
     second_order_with_jacobians: bool,
+    /// The solver's hint ([`Nlp::hessian_expected`](ascent_sqp::Nlp::hessian_expected)):
+    /// with `false` the next Jacobians come from a first-order pass.
+    pub(crate) hessian_expected: bool,
 }
 
 #[derive(Default)]
@@ -238,6 +241,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             hessian_index: HashMap::new(),
             cache: Cache::default(),
             second_order_with_jacobians: false,
+            hessian_expected: true,
             endpoint_uses_initial_state: true,
         };
         t.endpoint_uses_initial_state = t.detect_initial_state_dependence();
@@ -721,7 +725,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         if self.cache.jacobians.is_some() {
             return Ok(());
         }
-        if self.second_order_with_jacobians {
+        if self.second_order_with_jacobians && self.hessian_expected {
             let tensors = self.interval_tensors()?;
             self.cache.jacobians = Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
             self.cache.tensors = Some(tensors);

@@ -230,3 +230,42 @@ fn substep_path_derivatives_match_central_differences_piecewise_constant() {
 fn substep_path_derivatives_match_central_differences_piecewise_linear() {
     check(ControlParameterization::PiecewiseLinear, true);
 }
+
+/// The solver's hint that no Hessian follows (`hessian_expected(false)`: Jacobians from a
+/// first-order pass instead of the second-order one) changes no derivative: the Jacobian
+/// and the Hessian asked for anyway agree with those of the combined pass.
+#[test]
+fn jacobian_and_hessian_do_not_depend_on_the_hessian_hint() {
+    let evaluate = |expected: bool| {
+        let mut t = transcription(ControlParameterization::PiecewiseLinear, false);
+        t.set_second_order_with_jacobians(true);
+        let st = t.structure();
+        let x = point(st.variables);
+        let lambda: Vec<f64> = (0..st.constraints())
+            .map(|i| 0.5 - 0.13 * i as f64)
+            .collect();
+        t.hessian_expected(expected);
+        let mut g = vec![0.0; st.variables];
+        t.gradient(&x, &mut g).unwrap();
+        let mut jac = vec![0.0; st.jacobian_pattern.len()];
+        t.jacobian_values(&x, &mut jac).unwrap();
+        let mut hv = vec![0.0; st.hessian_pattern.len()];
+        t.lagrangian_hessian_values(&x, 0.7, &lambda, &mut hv)
+            .unwrap();
+        (g, jac, hv)
+    };
+    let (g1, j1, h1) = evaluate(true);
+    let (g0, j0, h0) = evaluate(false);
+    let close = |a: &[f64], b: &[f64], what: &str| {
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-13 * (1.0 + x.abs()),
+                "{what}[{k}]: {x} vs {y}"
+            );
+        }
+    };
+    close(&g1, &g0, "gradient");
+    close(&j1, &j0, "jacobian");
+    close(&h1, &h0, "hessian");
+    assert!(j1.iter().any(|v| *v != 0.0) && h1.iter().any(|v| *v != 0.0));
+}

@@ -57,6 +57,15 @@ pub trait Nlp {
     /// pattern entry (row, col). Duplicate entries are summed.
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError>;
 
+    /// A hint before the gradient and Jacobian at a new point: whether the solver expects
+    /// to ask for the Lagrangian Hessian there too (`false` when the point is likely to
+    /// end the solve). An NLP that computes second derivatives together with the Jacobian
+    /// can then skip them; the Hessian must still be correct if asked for. The default
+    /// ignores the hint.
+    fn hessian_expected(&mut self, expected: bool) {
+        let _ = expected;
+    }
+
     /// Values of the Hessian of the Lagrangian
     /// `objective_factor * f(x) + sum_i multipliers[i] * c_i(x)` in the order of
     /// [`NlpStructure::hessian_pattern`] (upper triangle, row <= col). Needed only

@@ -13,7 +13,7 @@ use crate::convexification::{
 use crate::filter::{Acceptance, Filter};
 use crate::kkt::kkt_errors;
 use crate::log::{format_record, LogSink, HEADER};
-use crate::merit::{merit, violation_l1};
+use crate::merit::{merit, violation_l1, violation_max};
 use crate::options::{Globalization, HessianMode, InitialMultipliers, SqpOptions};
 use crate::problem::{InputError, Nlp, NlpStructure};
 use crate::qp::{QpKind, QpOutcome, QpSolution, QpSubproblem};
@@ -1059,6 +1059,11 @@ impl<'a> Run<'a> {
                 *v += alpha * (s - *v);
             }
             let xnew = point.x.clone();
+            // a whole step to a feasible point: likely the last iterate (Newton's local
+            // convergence), so the NLP may skip its second derivatives there
+            let last_likely = alpha == 1.0
+                && violation_max(self.st, &point.constraints) <= self.opt.primal_tolerance;
+            self.nlp.hessian_expected(!last_likely);
             if let Err(e) = self.derivatives(&xnew, &mut gradient, &mut jacobian) {
                 history.push(IterationRecord {
                     iteration: iteration + 1,

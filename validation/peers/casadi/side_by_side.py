@@ -8,8 +8,11 @@ excluded) alternately --repeat times each, and prints a Markdown table of median
 ratio peer / ascent. Problems with the built-in vehicle model run too (the peer's CasADi
 vehicle is hypersonic_vehicle.py). With --intervals N, the problem is copied to a temporary
 file with transcription.intervals = N (and a vehicle parameter file path made absolute).
+Each --ipopt OPTION=VALUE is passed to the peer (IPOPT's option, e.g. mu_strategy=adaptive)
+and named in the table's problem column.
 
 Usage: side_by_side.py [PROBLEMS...] [--repeat K] [--intervals N] [--ascent PATH]
+                       [--ipopt OPTION=VALUE ...]
 """
 
 import argparse
@@ -34,8 +37,9 @@ def run_ascent(binary, problem, workdir):
     return r["objective"], r["iterations"], r["solve_seconds"], r["status"]
 
 
-def run_peer(problem):
-    p = subprocess.run([sys.executable, os.path.join(HERE, "ascent_casadi.py"), problem, "--json"],
+def run_peer(problem, ipopt_options):
+    extra = [a for o in ipopt_options for a in ("--ipopt", o)]
+    p = subprocess.run([sys.executable, os.path.join(HERE, "ascent_casadi.py"), problem, "--json"] + extra,
                        capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError(f"peer on {problem} exited {p.returncode}: {p.stderr[-500:]}")
@@ -49,6 +53,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--intervals", type=int, default=None)
     ap.add_argument("--ascent", default=os.path.join(ROOT, "target", "release", "ascent"))
+    ap.add_argument("--ipopt", metavar="OPTION=VALUE", action="append", default=[],
+                    help="IPOPT option for the peer (repeatable)")
     a = ap.parse_args()
     problems = a.problems
     if not problems:
@@ -69,10 +75,12 @@ def main():
                     json.dump(d, fh)
             n = d.get("transcription", {}).get("intervals", 50)
             name = d.get("name") or os.path.splitext(os.path.basename(problem))[0]
+            if a.ipopt:
+                name += " (IPOPT " + ", ".join(a.ipopt) + ")"
             asc, peer = [], []
             for _ in range(a.repeat):
                 asc.append(run_ascent(a.ascent, problem, workdir))
-                peer.append(run_peer(problem))
+                peer.append(run_peer(problem, a.ipopt))
             # The objective, iterations and status are deterministic; report the last run's.
             fa, ia, _, sa = asc[-1]
             fp, ip, _, sp = peer[-1]

@@ -68,8 +68,10 @@ const WORKING_SET_ROUNDS: usize = 15;
 /// initial multipliers: the brachistochrone file's seed is its first QP's active set (1
 /// round), min-time-to-climb's and Goddard's fail at rounds 2 and 3, and Bryson-Denham's
 /// wanders through all 15 rounds without a solution (its state-constrained arc) before
-/// Clarabel solves it: 3 rounds change no result and spare Bryson-Denham 12 factorizations.
-const SEEDED_ROUNDS: usize = 3;
+/// Clarabel solves it. So the seed is tried as it is, without revisions: that changes no
+/// result (3 rounds neither) and spares Bryson-Denham 14 factorizations (36M -> 27M
+/// instructions per solve), Goddard 2 and min-time-to-climb 1.
+const SEEDED_ROUNDS: usize = 1;
 
 /// QPs sent to Clarabel without a try after `failures` consecutive failed predictions:
 /// none after up to three, then 1, 2 and at most 3 (a degenerate active set, as on

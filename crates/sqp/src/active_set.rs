@@ -393,15 +393,34 @@ impl ActiveSetKkt {
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
-        let (result, working) = self.revised_solve(
+        // a try whose shifts started below SHIFT_FIRST (the decrease rule) and found nothing
+        // is tried once more from SHIFT_FIRST: on Goddard those with 3.3e-5 drift through
+        // all their rounds while 1e-4 ends in 3-4 (docs/performance.md, speed-up 16)
+        let decreased = self.last_shift > 0.0 && SHIFT_DECREASE * self.last_shift < SHIFT_FIRST;
+        let (mut result, mut working) = self.revised_solve(
             Factorization::InertiaCounted,
-            predicted,
+            predicted.clone(),
             WORKING_SET_ROUNDS,
             hessian,
             a,
             q,
             b,
         );
+        if result.is_none() && decreased {
+            let last = std::mem::take(&mut self.last_shift);
+            (result, working) = self.revised_solve(
+                Factorization::InertiaCounted,
+                predicted,
+                WORKING_SET_ROUNDS,
+                hessian,
+                a,
+                q,
+                b,
+            );
+            if result.is_none() {
+                self.last_shift = last;
+            }
+        }
         let result = result.filter(|s| accept(&s.step));
         if result.is_some() {
             self.replaced = self.working.replace(working);

@@ -79,9 +79,9 @@ pub struct DirectionalSensitivity {
 /// Largest number of selected inputs differentiated by one vector second-order pass.
 pub const MAX_VECTOR_INPUTS: usize = 12;
 
-/// The inputs of a second-order pass.
+/// The inputs of one pass over the selected inputs (first or second order).
 #[derive(Clone, Copy)]
-struct SecondOrderArgs<'a> {
+struct PassArgs<'a> {
     t0: f64,
     length: f64,
     x0: &'a [f64],
@@ -161,10 +161,17 @@ impl StepSequence {
         let nz = nx + p.len() + 1;
         check_selection(selected, nz)?;
         let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
+        let args = PassArgs {
+            t0,
+            length,
+            x0,
+            p,
+            inputs: &inputs,
+        };
         macro_rules! vector_pass {
             ($($m:literal)*) => {
                 match inputs.len() {
-                    $($m => Some(self.first_order_vector::<S, $m>(system, t0, length, x0, p, &inputs)?),)*
+                    $($m => Some(self.first_order_vector::<S, $m>(system, &args)?),)*
                     _ => None,
                 }
             };
@@ -175,7 +182,7 @@ impl StepSequence {
         }
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut x_end = Vec::new();
-        for j in (0..nz).filter(|&j| selected[j]) {
+        for &j in &inputs {
             let (xs, ps, len) = seeded(x0, p, length, |i, v| {
                 Dual64::new(v, if i == j { 1.0 } else { 0.0 })
             });
@@ -193,31 +200,27 @@ impl StepSequence {
     }
 
     /// The first-order pass on num-dual's [`DualSVec64<M>`], `M` = number of selected
-    /// inputs (`inputs`, their indices in `(x0, p, length)`): one pass for the whole
+    /// inputs (`a.inputs`, their indices in `(x0, p, length)`): one pass for the whole
     /// Jacobian instead of one [`Dual64`] pass per input.
     fn first_order_vector<S: OdeSystem, const M: usize>(
         &self,
         system: &S,
-        t0: f64,
-        length: f64,
-        x0: &[f64],
-        p: &[f64],
-        inputs: &[usize],
+        a: &PassArgs<'_>,
     ) -> Result<FirstOrderSensitivity, IntegrationError> {
-        let nx = x0.len();
-        let nz = nx + p.len() + 1;
-        let (xs, ps, len) = seeded(x0, p, length, |i, v| {
+        let nx = a.x0.len();
+        let nz = nx + a.p.len() + 1;
+        let (xs, ps, len) = seeded(a.x0, a.p, a.length, |i, v| {
             let x = DualSVec64::<M>::from_re(v);
-            match inputs.iter().position(|&j| j == i) {
+            match a.inputs.iter().position(|&j| j == i) {
                 Some(d) => x.derivative(d),
                 None => x,
             }
         });
-        let end = self.propagate(system, t0, len, &xs, &ps)?;
+        let end = self.propagate(system, a.t0, len, &xs, &ps)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         for (k, e) in end.iter().enumerate() {
             if let Some(g) = e.eps.0.as_ref() {
-                for (d, &j) in inputs.iter().enumerate() {
+                for (d, &j) in a.inputs.iter().enumerate() {
                     jacobian.set(k, j, g[d]);
                 }
             }
@@ -292,7 +295,7 @@ impl StepSequence {
         let nz = x0.len() + p.len() + 1;
         check_selection(selected, nz)?;
         let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
-        let args = SecondOrderArgs {
+        let args = PassArgs {
             t0,
             length,
             x0,
@@ -320,7 +323,7 @@ impl StepSequence {
     fn second_order_vector<S: OdeSystem, const M: usize, const L: usize>(
         &self,
         system: &S,
-        a: &SecondOrderArgs<'_>,
+        a: &PassArgs<'_>,
     ) -> Result<SecondOrderTensor, IntegrationError> {
         let nx = a.x0.len();
         let nz = nx + a.p.len() + 1;
@@ -354,9 +357,9 @@ impl StepSequence {
     fn second_order_hyperdual<S: OdeSystem>(
         &self,
         system: &S,
-        args: &SecondOrderArgs<'_>,
+        args: &PassArgs<'_>,
     ) -> Result<SecondOrderTensor, IntegrationError> {
-        let SecondOrderArgs {
+        let PassArgs {
             t0,
             length,
             x0,
@@ -488,7 +491,7 @@ mod tests {
         let weights = [0.7, -1.3, 2.1];
         // all 6 inputs, and a selection without the second state and the length
         for inputs in [vec![0, 1, 2, 3, 4, 5], vec![0, 2, 3, 4]] {
-            let args = SecondOrderArgs {
+            let args = PassArgs {
                 t0: 0.2,
                 length: 0.8,
                 x0: &x0,

@@ -272,20 +272,30 @@ impl ActiveSetKkt {
     /// one with the larger multiplier; of a fixed variable, its upper row).
     pub fn predict(&mut self, z: &[f64], s: &[f64]) {
         self.seeded = false;
+        self.working = Some(self.working_set(|r| z[r] > s[r], |r, o| z[r] >= z[o]));
+    }
+
+    /// The equality rows, the fixed variables' upper rows and the other inequality rows
+    /// for which `active(r)`; of two such rows on one variable or constraint (`r`, `o`),
+    /// `r` if `keep(r, o)`, else `o`.
+    fn working_set(
+        &self,
+        active: impl Fn(usize) -> bool,
+        keep: impl Fn(usize, usize) -> bool,
+    ) -> Vec<bool> {
         let mut working: Vec<bool> = (0..self.rows)
             .map(|r| {
-                r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && z[r] > s[r])
+                r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && active(r))
             })
             .collect();
         for r in 0..self.rows {
             if let Some(o) = self.partner[r] {
                 if working[r] && working[o] && !self.fixed_upper[r] && !self.fixed_upper[o] {
-                    let drop = if z[r] >= z[o] { o } else { r };
-                    working[drop] = false;
+                    working[if keep(r, o) { o } else { r }] = false;
                 }
             }
         }
-        self.working = Some(working);
+        working
     }
 
     /// Without a prediction, a working set from the QP's data alone: the equality rows, the
@@ -295,19 +305,7 @@ impl ActiveSetKkt {
         if self.working.is_some() {
             return;
         }
-        let mut working: Vec<bool> = (0..self.rows)
-            .map(|r| {
-                r < self.equalities || self.fixed_upper[r] || (!self.fixed_lower[r] && b[r] <= 0.0)
-            })
-            .collect();
-        for r in 0..self.rows {
-            if let Some(o) = self.partner[r] {
-                if working[r] && working[o] && !self.fixed_upper[r] && !self.fixed_upper[o] {
-                    working[if b[r] <= b[o] { o } else { r }] = false;
-                }
-            }
-        }
-        self.working = Some(working);
+        self.working = Some(self.working_set(|r| b[r] <= 0.0, |r, o| b[r] <= b[o]));
         self.seeded = true;
     }
 
@@ -322,18 +320,13 @@ impl ActiveSetKkt {
         q: &[f64],
     ) -> Option<Vec<f64>> {
         let mode = Factorization::SignsForced;
-        let working: Vec<bool> = (0..self.rows)
-            .map(|r| r < self.equalities || self.fixed_upper[r])
-            .collect();
+        let working = self.working_set(|_| false, |_, _| true);
         self.load_hessian(hessian, 0.0);
         self.load_working_set(&working, a);
         if self.factorize(mode) != Pivots::Accepted {
             return None;
         }
-        let mut rhs = vec![0.0; self.n + self.rows];
-        for (r, v) in rhs[..self.n].iter_mut().zip(q) {
-            *r = -v;
-        }
+        let rhs = self.right_hand_side(&working, q, &vec![0.0; self.rows]);
         let mut solution = self.refined_solve(mode, &rhs)?;
         Some(solution.split_off(self.n))
     }
@@ -539,22 +532,14 @@ impl ActiveSetKkt {
         q: &[f64],
         b: &[f64],
     ) -> Round {
-        let (n, rows) = (self.n, self.rows);
+        let n = self.n;
         self.load_working_set(working, a);
         match self.factorize(mode) {
             Pivots::Accepted => {}
             Pivots::WrongInertia => return Round::WrongInertia,
             Pivots::Refused => return Round::Failed,
         }
-        let mut rhs = vec![0.0; n + rows];
-        for (r, v) in rhs[..n].iter_mut().zip(q) {
-            *r = -v;
-        }
-        for ((r, &w), &br) in rhs[n..].iter_mut().zip(working).zip(b) {
-            if w {
-                *r = br;
-            }
-        }
+        let rhs = self.right_hand_side(working, q, b);
         let Some(mut solution) = self.refined_solve(mode, &rhs) else {
             return Round::Failed;
         };
@@ -577,6 +562,20 @@ impl ActiveSetKkt {
                 })
             }
         }
+    }
+
+    /// The KKT right-hand side `[-q; b_W]` (zero on the rows outside `working`).
+    fn right_hand_side(&self, working: &[bool], q: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut rhs = vec![0.0; self.n + self.rows];
+        for (r, v) in rhs[..self.n].iter_mut().zip(q) {
+            *r = -v;
+        }
+        for ((r, &w), &br) in rhs[self.n..].iter_mut().zip(working).zip(b) {
+            if w {
+                *r = br;
+            }
+        }
+        rhs
     }
 
     /// Numeric factorization of the regularized matrix in `mode` (symbolic on first use).

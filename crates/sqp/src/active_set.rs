@@ -10,9 +10,10 @@
 //! ```
 //!
 //! (Clarabel's form: `A d + s = b`, `s` in the zero cone for equality rows and in the
-//! nonnegative cone for the others, `P d + q + A'z = 0`). It is factorized with Clarabel's
-//! QDLDL (the same LDL' that Clarabel's interior-point iterations use, static regularization
-//! `delta`, then iterative refinement on the unregularized system). The solution is accepted
+//! nonnegative cone for the others, `P d + q + A'z = 0`). It is factorized by QDLDL's LDL'
+//! (the one Clarabel's interior-point iterations use), replayed from its elimination program
+//! ([`StaticLdl`]), with static regularization `delta`, then iterative refinement on the
+//! unregularized system. The solution is accepted
 //! only if it is a KKT point of the whole QP: the refined residual is small, every row outside
 //! W is satisfied and every inequality multiplier in W is nonnegative. Since P is positive
 //! semidefinite (the convexified Hessian), a KKT point is a minimizer, so the step is the
@@ -26,6 +27,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
 use crate::csc_layout::CscLayout;
+use crate::static_ldl::StaticLdl;
 
 /// Static regularization of the factorized KKT matrix (primal +delta, dual -delta), removed
 /// by iterative refinement.
@@ -130,10 +132,13 @@ pub(crate) struct ActiveSetKkt {
     /// try ([`skipped_after`]).
     failures: usize,
     skip: usize,
-    /// 0..nnz: every KKT value is updated before a refactorization.
-    all_positions: Vec<usize>,
     /// The factorizations: `[Factorization::SignsForced, Factorization::InertiaCounted]`.
-    factors: [Option<QDLDLFactorisation<f64>>; 2],
+    factors: [Option<StaticLdl>; 2],
+    /// The KKT pattern's elimination order (AMD), computed with the first factorization.
+    elimination_order: Option<Vec<usize>>,
+    /// Pivot signs for [`Factorization::SignsForced`]: +1 for the n primal rows, -1 for the
+    /// constraint rows.
+    signs: Vec<i8>,
     /// Hessian shift of the last [`Factorization::InertiaCounted`] solution (0 if none).
     last_shift: f64,
 }
@@ -261,8 +266,11 @@ impl ActiveSetKkt {
             seeded: false,
             failures: 0,
             skip: 0,
-            all_positions: (0..nnz).collect(),
             factors: [None, None],
+            elimination_order: None,
+            signs: std::iter::repeat_n(1i8, n)
+                .chain(std::iter::repeat_n(-1i8, rows))
+                .collect(),
             last_shift: 0.0,
         }
     }
@@ -578,65 +586,56 @@ impl ActiveSetKkt {
         rhs
     }
 
-    /// Numeric factorization of the regularized matrix in `mode` (symbolic on first use).
-    /// Refused on a zero pivot, in [`Factorization::SignsForced`] on a pivot of the wrong
-    /// sign (QDLDL's dynamic regularization was needed), in
+    /// Numeric factorization of the regularized matrix in `mode` (the AMD ordering and the
+    /// elimination program on first use). Refused on a zero pivot, in
+    /// [`Factorization::SignsForced`] on a pivot of the wrong sign (where QDLDL would
+    /// regularize dynamically), in
     /// [`Factorization::InertiaCounted`] on more than n positive pivots; fewer than n there
     /// is [`Pivots::WrongInertia`].
     fn factorize(&mut self, mode: Factorization) -> Pivots {
         let n = self.n;
-        match &mut self.factors[mode as usize] {
-            Some(f) => {
-                f.update_values(&self.all_positions, &self.regularized);
-                if f.refactor().is_err() {
-                    return Pivots::Refused;
-                }
-            }
-            None => {
-                let k = CscMatrix::new(
-                    self.layout.rows,
-                    self.layout.cols,
-                    self.layout.colptr.clone(),
-                    self.layout.rowval.clone(),
-                    self.regularized.clone(),
-                );
-                let settings = match mode {
-                    Factorization::SignsForced => {
-                        let mut signs = vec![1i8; n];
-                        signs.extend(std::iter::repeat_n(-1i8, self.rows));
-                        QDLDLSettings {
-                            Dsigns: Some(signs),
-                            ..QDLDLSettings::default()
-                        }
-                    }
-                    Factorization::InertiaCounted => QDLDLSettings {
-                        regularize_enable: false,
+        if self.factors[mode as usize].is_none() {
+            // the elimination order (AMD, as QDLDL computes it) once for the pattern
+            let perm = match &self.elimination_order {
+                Some(p) => p.clone(),
+                None => {
+                    let k = CscMatrix::new(
+                        self.layout.rows,
+                        self.layout.cols,
+                        self.layout.colptr.clone(),
+                        self.layout.rowval.clone(),
+                        self.regularized.clone(),
+                    );
+                    let logical = QDLDLSettings {
+                        logical: true,
                         ..QDLDLSettings::default()
-                    },
-                };
-                match QDLDLFactorisation::new(&k, Some(settings)) {
-                    Ok(f) => self.factors[mode as usize] = Some(f),
-                    Err(_) => return Pivots::Refused,
+                    };
+                    match QDLDLFactorisation::new(&k, Some(logical)) {
+                        Ok(f) => {
+                            self.elimination_order = Some(f.perm.clone());
+                            f.perm
+                        }
+                        Err(_) => return Pivots::Refused,
+                    }
                 }
-            }
+            };
+            self.factors[mode as usize] = Some(StaticLdl::new(&self.layout, perm));
         }
-        let Some(f) = self.factors[mode as usize].as_ref() else {
+        let Some(f) = self.factors[mode as usize].as_mut() else {
             return Pivots::Refused;
         };
         match mode {
-            Factorization::SignsForced if f.regularize_count() == 0 => Pivots::Accepted,
-            Factorization::SignsForced => Pivots::Refused,
-            Factorization::InertiaCounted => {
-                if !f.D.iter().all(|d| d.is_finite() && *d != 0.0) {
-                    Pivots::Refused
-                } else if f.positive_inertia() == n {
-                    Pivots::Accepted
-                } else if f.positive_inertia() < n {
-                    Pivots::WrongInertia
-                } else {
-                    Pivots::Refused
-                }
-            }
+            Factorization::SignsForced => match f.factor(&self.regularized, Some(&self.signs)) {
+                Ok(_) => Pivots::Accepted,
+                Err(_) => Pivots::Refused,
+            },
+            Factorization::InertiaCounted => match f.factor(&self.regularized, None) {
+                Err(_) => Pivots::Refused,
+                Ok(_) if !f.pivots().iter().all(|d| d.is_finite()) => Pivots::Refused,
+                Ok(p) if p == n => Pivots::Accepted,
+                Ok(p) if p < n => Pivots::WrongInertia,
+                Ok(_) => Pivots::Refused,
+            },
         }
     }
 

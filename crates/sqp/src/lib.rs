@@ -31,6 +31,7 @@ mod problem;
 mod qp;
 mod result;
 mod solver;
+mod static_ldl;
 
 pub use convexification::{
     BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,

@@ -130,6 +130,9 @@ impl Sqp {
 /// Iterates whose merit the non-monotone line search may not exceed (1 = monotone).
 /// State of one solve.
 struct Run<'a> {
+    /// The last accepted step came from Clarabel's interior-point QP (not from a predicted
+    /// active set): the QP active set is still changing.
+    last_step_interior_point: bool,
     st: &'a NlpStructure,
     opt: &'a SqpOptions,
     convexification: &'a mut dyn Convexification,
@@ -236,6 +239,7 @@ impl<'a> Run<'a> {
             (b, pos)
         });
         Run {
+            last_step_interior_point: false,
             st,
             opt,
             convexification,
@@ -813,19 +817,29 @@ impl<'a> Run<'a> {
             let mut exact_allowed = true;
             let penalty_before = penalty;
             let accepted = loop {
-                let exact = if exact_allowed
+                let exact_tried = exact_allowed
                     && !elastic
                     && shift == 0.0
                     && kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
-                {
-                    self.exact_hessian_step()
-                } else {
-                    None
+                    && self.regularized
+                    && self.opt.exact_hessian_on_prediction;
+                // after a step from Clarabel's QP the previous active set is a poor guess:
+                // the convexified QP first, and the Lagrangian Hessian tried on its active
+                // set (Goddard 10/10/18 -> 9/8/17 iterations at N = 25/50/100, every other
+                // benchmark, SSTO and compare solve unchanged; docs/performance.md)
+                let mut convexified = (exact_tried && self.last_step_interior_point)
+                    .then(|| self.solve_qp(QpKind::Plain));
+                let exact = match &convexified {
+                    Some(QpOutcome::Solved(_)) | None if exact_tried => self.exact_hessian_step(),
+                    _ => None,
                 };
                 let sol: QpSolution = if let Some(s) = exact {
                     s
                 } else if !elastic {
-                    match self.solve_qp(QpKind::Plain) {
+                    match convexified
+                        .take()
+                        .unwrap_or_else(|| self.solve_qp(QpKind::Plain))
+                    {
                         QpOutcome::Solved(s) => s,
                         QpOutcome::Infeasible => {
                             self.log
@@ -1033,6 +1047,9 @@ impl<'a> Run<'a> {
                     }
                 }
             };
+            if let Some((_, s)) = &accepted {
+                self.last_step_interior_point = !s.predicted;
+            }
             let Some((step, sol)) = accepted else {
                 let status = if elastic
                     && penalty >= self.opt.elastic_penalty_max

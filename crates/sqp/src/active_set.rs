@@ -134,8 +134,6 @@ pub(crate) struct ActiveSetKkt {
     skip: usize,
     /// The factorizations: `[Factorization::SignsForced, Factorization::InertiaCounted]`.
     factors: [Option<StaticLdl>; 2],
-    /// The KKT pattern's elimination order (AMD), computed with the first factorization.
-    elimination_order: Option<Vec<usize>>,
     /// Pivot signs for [`Factorization::SignsForced`]: +1 for the n primal rows, -1 for the
     /// constraint rows.
     signs: Vec<i8>,
@@ -267,7 +265,6 @@ impl ActiveSetKkt {
             failures: 0,
             skip: 0,
             factors: [None, None],
-            elimination_order: None,
             signs: std::iter::repeat_n(1i8, n)
                 .chain(std::iter::repeat_n(-1i8, rows))
                 .collect(),
@@ -586,6 +583,25 @@ impl ActiveSetKkt {
         rhs
     }
 
+    /// QDLDL's AMD elimination order of the KKT pattern (its logical factorization);
+    /// `None` if QDLDL refuses the pattern.
+    fn amd_order(&self) -> Option<Vec<usize>> {
+        let k = CscMatrix::new(
+            self.layout.rows,
+            self.layout.cols,
+            self.layout.colptr.clone(),
+            self.layout.rowval.clone(),
+            self.regularized.clone(),
+        );
+        let logical = QDLDLSettings {
+            logical: true,
+            ..QDLDLSettings::default()
+        };
+        QDLDLFactorisation::new(&k, Some(logical))
+            .ok()
+            .map(|f| f.perm)
+    }
+
     /// Numeric factorization of the regularized matrix in `mode` (the AMD ordering and the
     /// elimination program on first use). Refused on a zero pivot, in
     /// [`Factorization::SignsForced`] on a pivot of the wrong sign (where QDLDL would
@@ -595,31 +611,16 @@ impl ActiveSetKkt {
     fn factorize(&mut self, mode: Factorization) -> Pivots {
         let n = self.n;
         if self.factors[mode as usize].is_none() {
-            // the elimination order (AMD, as QDLDL computes it) once for the pattern
-            let perm = match &self.elimination_order {
-                Some(p) => p.clone(),
-                None => {
-                    let k = CscMatrix::new(
-                        self.layout.rows,
-                        self.layout.cols,
-                        self.layout.colptr.clone(),
-                        self.layout.rowval.clone(),
-                        self.regularized.clone(),
-                    );
-                    let logical = QDLDLSettings {
-                        logical: true,
-                        ..QDLDLSettings::default()
-                    };
-                    match QDLDLFactorisation::new(&k, Some(logical)) {
-                        Ok(f) => {
-                            self.elimination_order = Some(f.perm.clone());
-                            f.perm
-                        }
-                        Err(_) => return Pivots::Refused,
-                    }
-                }
+            // the elimination order (AMD, as QDLDL computes it) and the program once for
+            // the pattern, shared by the two modes
+            let program = match self.factors.iter().flatten().next() {
+                Some(other) => other.clone(),
+                None => match self.amd_order() {
+                    Some(perm) => StaticLdl::new(&self.layout, perm),
+                    None => return Pivots::Refused,
+                },
             };
-            self.factors[mode as usize] = Some(StaticLdl::new(&self.layout, perm));
+            self.factors[mode as usize] = Some(program);
         }
         let Some(f) = self.factors[mode as usize].as_mut() else {
             return Pivots::Refused;

@@ -5,10 +5,10 @@
 //! solve (every working set and every inertia-correction shift; docs/sqp.md). QDLDL
 //! (Clarabel's LDL') recomputes, at every factorization, each row's nonzero pattern by
 //! walking the elimination tree, which on these banded matrices costs several times the
-//! arithmetic itself. Here the symbolic part of QDLDL's up-looking algorithm (Davis, *Direct
-//! Methods for Sparse Linear Systems*, Sec. 4.7) runs once and records, for every row k of
-//! L, which columns it updates and where each value goes; the numeric factorization then
-//! replays that program. The arithmetic is QDLDL's, in QDLDL's order, so the factors and
+//! arithmetic itself. Here the symbolic part of QDLDL's up-looking algorithm (Davis,
+//! *Direct Methods for Sparse Linear Systems*, SIAM 2006, Ch. 4) runs once and records, for
+//! every row k of L, which columns it updates and where each value goes; the numeric
+//! factorization then replays that program. The arithmetic is QDLDL's, in QDLDL's order, so the factors and
 //! solutions are the same bit for bit (tested against QDLDL below).
 
 use crate::csc_layout::CscLayout;

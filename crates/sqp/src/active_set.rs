@@ -128,6 +128,13 @@ pub(crate) struct ActiveSetKkt {
     /// The working set is a [`Self::seed`], not a previous QP's active set: its solve gets
     /// [`SEEDED_ROUNDS`] rounds.
     seeded: bool,
+    /// The last [`Self::try_solve`] found no solution and one of its revision sequences ran
+    /// through all its rounds: the prediction is far from the QP's active set, and the next
+    /// [`Self::solve`] of the same QP (before [`Self::new_linearization`]) leaves it to
+    /// Clarabel without revising the same prediction.
+    try_drifted: bool,
+    /// Set by [`Self::revised_solve`] when it runs out of rounds.
+    rounds_exhausted: bool,
     /// Consecutive QPs the prediction failed on, and the QPs still to skip before the next
     /// try ([`skipped_after`]).
     failures: usize,
@@ -262,6 +269,8 @@ impl ActiveSetKkt {
             working: None,
             replaced: None,
             seeded: false,
+            try_drifted: false,
+            rounds_exhausted: false,
             failures: 0,
             skip: 0,
             factors: [None, None],
@@ -351,6 +360,12 @@ impl ActiveSetKkt {
             self.skip -= 1;
             return None;
         }
+        // after a try that drifted through its rounds the convexified QP's revisions of the
+        // same prediction drift too (Goddard's third QP: 11 rounds, then Clarabel): straight
+        // to Clarabel (docs/performance.md, speed-up 19)
+        if std::mem::take(&mut self.try_drifted) {
+            return None;
+        }
         self.replaced = None;
         let working = self.working.take()?;
         let rounds = if std::mem::take(&mut self.seeded) {
@@ -391,6 +406,7 @@ impl ActiveSetKkt {
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
+        self.rounds_exhausted = false;
         // a try whose shifts started below SHIFT_FIRST (the decrease rule) and found nothing
         // is tried once more from SHIFT_FIRST: on Goddard those with 3.3e-5 drift through
         // all their rounds while 1e-4 ends in 3-4 (docs/performance.md, speed-up 16)
@@ -419,11 +435,17 @@ impl ActiveSetKkt {
                 self.last_shift = last;
             }
         }
+        self.try_drifted = result.is_none() && self.rounds_exhausted;
         let result = result.filter(|s| accept(&s.step));
         if result.is_some() {
             self.replaced = self.working.replace(working);
         }
         result
+    }
+
+    /// A new QP (new linearization): a drifted try of the previous one no longer applies.
+    pub fn new_linearization(&mut self) {
+        self.try_drifted = false;
     }
 
     /// Back to the working set predicted before the last accepted [`Self::try_solve`].
@@ -484,6 +506,7 @@ impl ActiveSetKkt {
                 },
             }
         }
+        self.rounds_exhausted |= rounds >= max_rounds;
         (None, working)
     }
 

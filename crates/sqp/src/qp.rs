@@ -401,6 +401,9 @@ impl QpSubproblem {
         }
         self.b_elastic[..r].copy_from_slice(&self.b_plain);
         // slack rows -p <= 0, -q <= 0 keep b = 0
+        if let Some(kkt) = self.active_set.as_mut() {
+            kkt.new_linearization();
+        }
     }
 
     fn cones(&self, kind: QpKind) -> Vec<SupportedConeT<f64>> {

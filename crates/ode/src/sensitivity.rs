@@ -119,15 +119,25 @@ fn check_finite(values: &[f64], t_end: f64, x_end: &[f64]) -> Result<(), Integra
     ))
 }
 
-fn check_selection(selected: &[bool], nz: usize) -> Result<(), IntegrationError> {
-    if selected.len() == nz {
-        Ok(())
-    } else {
-        Err(IntegrationError::invalid(format!(
+/// Checks the inputs of an integration and a selection of the columns `(x0, p, length)`
+/// (one flag per column); the indices of the selected columns.
+fn selected_inputs<S: OdeSystem>(
+    system: &S,
+    t0: f64,
+    length: f64,
+    x0: &[f64],
+    p: &[f64],
+    selected: &[bool],
+) -> Result<Vec<usize>, IntegrationError> {
+    check_inputs(system, t0, length, x0, p)?;
+    let nz = x0.len() + p.len() + 1;
+    if selected.len() != nz {
+        return Err(IntegrationError::invalid(format!(
             "selection has {} entries, expected nx + np + 1 = {nz}",
             selected.len()
-        )))
+        )));
     }
+    Ok((0..nz).filter(|&j| selected[j]).collect())
 }
 
 impl StepSequence {
@@ -156,11 +166,9 @@ impl StepSequence {
         p: &[f64],
         selected: &[bool],
     ) -> Result<FirstOrderSensitivity, IntegrationError> {
-        check_inputs(system, t0, length, x0, p)?;
+        let inputs = selected_inputs(system, t0, length, x0, p, selected)?;
         let nx = x0.len();
         let nz = nx + p.len() + 1;
-        check_selection(selected, nz)?;
-        let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
         let args = PassArgs {
             t0,
             length,
@@ -291,10 +299,7 @@ impl StepSequence {
         p: &[f64],
         selected: &[bool],
     ) -> Result<SecondOrderTensor, IntegrationError> {
-        check_inputs(system, t0, length, x0, p)?;
-        let nz = x0.len() + p.len() + 1;
-        check_selection(selected, nz)?;
-        let inputs: Vec<usize> = (0..nz).filter(|&j| selected[j]).collect();
+        let inputs = selected_inputs(system, t0, length, x0, p, selected)?;
         let args = PassArgs {
             t0,
             length,

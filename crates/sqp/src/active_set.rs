@@ -97,6 +97,16 @@ enum Round {
     WrongInertia,
 }
 
+/// The end of a sequence of working-set rounds.
+struct Revised {
+    /// A KKT point of the whole QP, if a round found one.
+    solution: Option<PredictedSolution>,
+    /// The last working set.
+    working: Vec<bool>,
+    /// No solution within the allowed rounds (not a stop at a failed factorization).
+    exhausted: bool,
+}
+
 /// The working set and the KKT factorization for one QP layout.
 pub(crate) struct ActiveSetKkt {
     n: usize,
@@ -133,8 +143,6 @@ pub(crate) struct ActiveSetKkt {
     /// [`Self::solve`] of the same QP (before [`Self::new_linearization`]) leaves it to
     /// Clarabel without revising the same prediction.
     try_drifted: bool,
-    /// Set by [`Self::revised_solve`] when it runs out of rounds.
-    rounds_exhausted: bool,
     /// Consecutive QPs the prediction failed on, and the QPs still to skip before the next
     /// try ([`skipped_after`]).
     failures: usize,
@@ -270,7 +278,6 @@ impl ActiveSetKkt {
             replaced: None,
             seeded: false,
             try_drifted: false,
-            rounds_exhausted: false,
             failures: 0,
             skip: 0,
             factors: [None, None],
@@ -373,7 +380,11 @@ impl ActiveSetKkt {
         } else {
             WORKING_SET_ROUNDS
         };
-        let (result, working) = self.revised_solve(
+        let Revised {
+            solution: result,
+            working,
+            ..
+        } = self.revised_solve(
             Factorization::SignsForced,
             working,
             rounds,
@@ -406,12 +417,11 @@ impl ActiveSetKkt {
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<PredictedSolution> {
         let predicted = self.working.clone()?;
-        self.rounds_exhausted = false;
         // a try whose shifts started below SHIFT_FIRST (the decrease rule) and found nothing
         // is tried once more from SHIFT_FIRST: on Goddard those with 3.3e-5 drift through
         // all their rounds while 1e-4 ends in 3-4 (docs/performance.md, speed-up 16)
         let decreased = self.last_shift > 0.0 && SHIFT_DECREASE * self.last_shift < SHIFT_FIRST;
-        let (mut result, mut working) = self.revised_solve(
+        let mut revised = self.revised_solve(
             Factorization::InertiaCounted,
             predicted.clone(),
             WORKING_SET_ROUNDS,
@@ -420,9 +430,10 @@ impl ActiveSetKkt {
             q,
             b,
         );
-        if result.is_none() && decreased {
+        let mut exhausted = revised.exhausted;
+        if revised.solution.is_none() && decreased {
             let last = std::mem::take(&mut self.last_shift);
-            (result, working) = self.revised_solve(
+            revised = self.revised_solve(
                 Factorization::InertiaCounted,
                 predicted,
                 WORKING_SET_ROUNDS,
@@ -431,14 +442,15 @@ impl ActiveSetKkt {
                 q,
                 b,
             );
-            if result.is_none() {
+            exhausted |= revised.exhausted;
+            if revised.solution.is_none() {
                 self.last_shift = last;
             }
         }
-        self.try_drifted = result.is_none() && self.rounds_exhausted;
-        let result = result.filter(|s| accept(&s.step));
+        self.try_drifted = revised.solution.is_none() && exhausted;
+        let result = revised.solution.filter(|s| accept(&s.step));
         if result.is_some() {
-            self.replaced = self.working.replace(working);
+            self.replaced = self.working.replace(revised.working);
         }
         result
     }
@@ -455,9 +467,8 @@ impl ActiveSetKkt {
         }
     }
 
-    /// At most `max_rounds` working-set rounds from `working`; the solution if one is found,
-    /// and the last working set. (The QP's four arrays stay separate arguments, as in
-    /// [`Self::solve`].)
+    /// At most `max_rounds` working-set rounds from `working` ([`Revised`]). (The QP's four
+    /// arrays stay separate arguments, as in [`Self::solve`].)
     #[allow(clippy::too_many_arguments)]
     fn revised_solve(
         &mut self,
@@ -468,7 +479,7 @@ impl ActiveSetKkt {
         a: &[f64],
         q: &[f64],
         b: &[f64],
-    ) -> (Option<PredictedSolution>, Vec<bool>) {
+    ) -> Revised {
         let mut shift = 0.0;
         let mut shifts = 0;
         self.load_hessian(hessian, shift);
@@ -490,7 +501,11 @@ impl ActiveSetKkt {
                 Round::Solved(mut s) => {
                     self.last_shift = shift;
                     s.shift = shift;
-                    return (Some(s), working);
+                    return Revised {
+                        solution: Some(s),
+                        working,
+                        exhausted: false,
+                    };
                 }
                 Round::Revise(w, one) => {
                     working = w;
@@ -506,8 +521,11 @@ impl ActiveSetKkt {
                 },
             }
         }
-        self.rounds_exhausted |= rounds >= max_rounds;
-        (None, working)
+        Revised {
+            solution: None,
+            working,
+            exhausted: rounds >= max_rounds,
+        }
     }
 
     /// The shift after `shift` ([`SHIFT_FIRST`] ... [`SHIFT_MAX`]), if `tries` shifted

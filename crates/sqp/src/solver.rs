@@ -510,11 +510,9 @@ impl<'a> Run<'a> {
     /// (the reduced Hessian positive definite there, which the stage-wise test does not see
     /// when curvature is negative within a stage but positive overall) and the curvature
     /// along the step is positive (the merit function's slope needs it). The step is then
-    /// Newton's, with its multipliers.
+    /// Newton's, with its multipliers. The caller checks that the Hessian was regularized and
+    /// `exact_hessian_on_prediction` is on.
     fn exact_hessian_step(&mut self) -> Option<QpSolution> {
-        if !(self.regularized && self.opt.exact_hessian_on_prediction) {
-            return None;
-        }
         let t = Instant::now();
         let (rows, cols, hessian) = (
             &self.hessian_rows,

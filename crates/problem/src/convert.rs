@@ -9,7 +9,7 @@ use ascent_shooting::{
     Bounds, ControlParameterization, FinalTime, InitialGuess, OcpBounds, OptimalControlProblem,
     Scaling, SolveOptions, TranscriptionOptions,
 };
-use ascent_sqp::{Globalization, HessianMode, InitialMultipliers, SqpOptions};
+use ascent_sqp::{Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions};
 
 use crate::compile::{Compiler, Names, TableRef, RESERVED};
 use crate::error::{with_column, InputError};
@@ -940,6 +940,10 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         initial_multipliers: match s.initial_multipliers {
             InitialMultipliersSpec::IdentityQp => InitialMultipliers::IdentityQp,
             InitialMultipliersSpec::LeastSquares => InitialMultipliers::LeastSquares,
+        },
+        inertia_correction: match s.inertia_correction {
+            InertiaCorrectionSpec::Limited => InertiaCorrection::Limited,
+            InertiaCorrectionSpec::Full => InertiaCorrection::Full,
         },
         max_iterations: s.max_iterations,
         verbosity: s.verbosity,

@@ -369,6 +369,17 @@ pub enum InitialMultipliersSpec {
     LeastSquares,
 }
 
+/// Reach of the Lagrangian Hessian's step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InertiaCorrectionSpec {
+    /// In the local phase, shifts up to 1e-3, positive curvature along the step (default).
+    #[default]
+    Limited,
+    /// IPOPT's inertia correction at every iteration, shifts up to 1e4.
+    Full,
+}
+
 /// The `solver` section.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -400,6 +411,8 @@ pub struct SolverSpec {
     pub exact_hessian_on_prediction: bool,
     /// Multiplier estimates of the first exact Hessian (default identity-qp, docs/sqp.md).
     pub initial_multipliers: InitialMultipliersSpec,
+    /// Reach of the Lagrangian Hessian's step (default limited, docs/sqp.md).
+    pub inertia_correction: InertiaCorrectionSpec,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
     pub verbosity: u8,
     /// Samples per interval of the dense trajectory in the result (default 10).
@@ -420,6 +433,7 @@ impl Default for SolverSpec {
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
             initial_multipliers: InitialMultipliersSpec::IdentityQp,
+            inertia_correction: InertiaCorrectionSpec::Limited,
             verbosity: 1,
             dense_samples_per_interval: 10,
         }

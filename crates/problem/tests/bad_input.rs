@@ -159,6 +159,18 @@ fn wrong_types() {
         "solver (options.initial_multipliers)",
         &["qp_active_set_prediction"],
     );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"inertia_correction\": \"ipopt\"}, \"objective\": {",
+        "solver.inertia_correction",
+        &["unknown variant `ipopt`", "limited", "full"],
+    );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"inertia_correction\": \"full\", \"exact_hessian_on_prediction\": false}, \"objective\": {",
+        "solver (options.inertia_correction)",
+        &["exact_hessian_on_prediction"],
+    );
 }
 
 #[test]

@@ -27,6 +27,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
 use crate::csc_layout::CscLayout;
+use crate::options::InertiaCorrection;
 use crate::static_ldl::StaticLdl;
 
 /// Static regularization of the factorized KKT matrix (primal +delta, dual -delta), removed
@@ -35,23 +36,47 @@ const STATIC_REGULARIZATION: f64 = 1e-8;
 /// Inertia correction of the Lagrangian Hessian's QP (IPOPT's delta_w rule, Wächter &
 /// Biegler 2006, Sec. 3.1): when its factorization shows negative curvature on the working
 /// rows' null space, the Hessian gets `+ shift I`: first [`SHIFT_FIRST`], or a third of the
-/// last shift that gave the right inertia; then 8 times more, up to [`SHIFT_MAX`] and at most
-/// [`SHIFT_TRIES`] shifted factorizations per working set.
+/// last shift that gave the right inertia; then larger by the [`ShiftRule`] of the
+/// [`InertiaCorrection`], up to its largest shift and number of tries.
 const SHIFT_FIRST: f64 = 1e-4;
 /// Smallest shift (IPOPT's delta_w_min).
 const SHIFT_MIN: f64 = 1e-20;
-/// Growth of the shift between tries (IPOPT's kappa_w^+).
-const SHIFT_GROWTH: f64 = 8.0;
 /// Decrease of the last shift for the next QP (IPOPT's kappa_w^-).
 const SHIFT_DECREASE: f64 = 1.0 / 3.0;
-/// Largest shift (scaled units). Chosen on the benchmark and SSTO files at N = 25, 50, 100
-/// among 3e-4, 1e-3, 1e-2 and no limit: the largest with no solve taking more iterations
-/// than without the correction (docs/performance.md, speed-up 9); 3e-4 and 1e-3 give the
-/// same iterations. 1e-2 took orbit raising at N = 50 from 19 to 44 iterations and SSTO
-/// minimum fuel at N = 100 from 38 to 47; no limit orbit raising at N = 50 to 294.
-const SHIFT_MAX: f64 = 1e-3;
-/// Shifted factorizations per working set at most.
-const SHIFT_TRIES: usize = 4;
+
+/// How the shifts of one try grow ([`InertiaCorrection`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ShiftRule {
+    /// Growth of the shift between tries (IPOPT's kappa_w^+).
+    growth: f64,
+    /// Largest shift (scaled units).
+    max: f64,
+    /// Shifted factorizations per working set at most.
+    tries: usize,
+}
+
+/// [`InertiaCorrection::Limited`]. The largest shift was chosen on the benchmark and SSTO
+/// files at N = 25, 50, 100 among 3e-4, 1e-3, 1e-2 and no limit: the largest with no solve
+/// taking more iterations than without the correction (docs/performance.md, speed-up 9);
+/// 3e-4 and 1e-3 give the same iterations. 1e-2 took orbit raising at N = 50 from 19 to 44
+/// iterations and SSTO minimum fuel at N = 100 from 38 to 47; no limit orbit raising at
+/// N = 50 to 294.
+const LIMITED_SHIFTS: ShiftRule = ShiftRule {
+    growth: 8.0,
+    max: 1e-3,
+    tries: 4,
+};
+
+/// [`InertiaCorrection::Full`]: IPOPT's rule with a finer growth (3 instead of 8, closer to
+/// the smallest shift that gives the inertia of a minimizer) and a largest shift of 1e4
+/// (1e-4 * 3^16, the 17th try). Orbit raising with the filter search and least-squares
+/// multipliers at N = 25/50/100: growth 8 11/18/20 SQP iterations, 4 19/15/15, 3 13/12/13
+/// (IPOPT 21/16/19); the largest shift 1e2, 1e4 or 1e6 the same (docs/performance.md).
+const FULL_SHIFTS: ShiftRule = ShiftRule {
+    growth: 3.0,
+    max: 1e4,
+    tries: 17,
+};
 /// Iterative refinement steps at most.
 const REFINEMENT_STEPS: usize = 10;
 /// Relative tolerance of the refined KKT residual, of the constraint rows outside the working
@@ -154,6 +179,8 @@ pub(crate) struct ActiveSetKkt {
     signs: Vec<i8>,
     /// Hessian shift of the last [`Factorization::InertiaCounted`] solution (0 if none).
     last_shift: f64,
+    /// How the shifts of a try grow.
+    shift_rule: ShiftRule,
 }
 
 /// How a KKT matrix is factorized and what it must show.
@@ -285,6 +312,7 @@ impl ActiveSetKkt {
                 .chain(std::iter::repeat_n(-1i8, rows))
                 .collect(),
             last_shift: 0.0,
+            shift_rule: LIMITED_SHIFTS,
         }
     }
 
@@ -455,6 +483,15 @@ impl ActiveSetKkt {
         result
     }
 
+    /// Sets how far the shifts of [`Self::try_solve`] go (default
+    /// [`InertiaCorrection::Limited`]).
+    pub fn set_inertia_correction(&mut self, correction: InertiaCorrection) {
+        self.shift_rule = match correction {
+            InertiaCorrection::Limited => LIMITED_SHIFTS,
+            InertiaCorrection::Full => FULL_SHIFTS,
+        };
+    }
+
     /// A new QP (new linearization): a drifted try of the previous one no longer applies.
     pub fn new_linearization(&mut self) {
         self.try_drifted = false;
@@ -528,17 +565,18 @@ impl ActiveSetKkt {
         }
     }
 
-    /// The shift after `shift` ([`SHIFT_FIRST`] ... [`SHIFT_MAX`]), if `tries` shifted
-    /// factorizations leave room for another.
+    /// The shift after `shift` (from [`SHIFT_FIRST`] up to the [`ShiftRule`]'s largest), if
+    /// `tries` shifted factorizations leave room for another.
     fn next_shift(&self, shift: f64, tries: usize) -> Option<f64> {
         let next = if shift > 0.0 {
-            SHIFT_GROWTH * shift
+            self.shift_rule.growth * shift
         } else if self.last_shift > 0.0 {
             (SHIFT_DECREASE * self.last_shift).max(SHIFT_MIN)
         } else {
             SHIFT_FIRST
         };
-        (tries < SHIFT_TRIES && next <= SHIFT_MAX).then_some(next)
+        let rule = self.shift_rule;
+        (tries < rule.tries && next <= rule.max).then_some(next)
     }
 
     /// Writes the QP Hessian plus `shift` I into the KKT values (the primal block, unchanged
@@ -970,7 +1008,7 @@ mod tests {
     /// it is 1 + c + 2 delta > 0 and the solution is that of P + delta I: d2 = 0.25,
     /// d1 + d3 = 0.75 and (1 + delta) d1 - 1 = (c + delta) d3, so
     /// d1 = (1 + 0.75 (c + delta)) / (1 + c + 2 delta) = 1666.9166..., inside row 3. With
-    /// c = -2 (reduced Hessian -1) no shift up to SHIFT_MAX helps, and the try is refused.
+    /// c = -2 (reduced Hessian -1) no shift up to the limited rule's largest helps, and the try is refused.
     #[test]
     fn slight_negative_curvature_is_shifted_away() {
         let (mut kkt, _, a, q, mut b) = example();
@@ -993,6 +1031,49 @@ mod tests {
         kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
         assert!(kkt
             .try_solve(&[1.0, -1.0, -2.0], &a, &q, &b, |_| true)
+            .is_none());
+    }
+
+    /// The example with P = diag(1, -1, -2) and row 3 at d1 <= 5000: on the working set
+    /// {0, 1} the reduced Hessian of P + delta I along (1, 0, -1) is -1 + 2 delta, so a
+    /// minimizer needs delta > 1/2, beyond the limited rule's 1e-3. The full rule's shifts
+    /// are 1e-4 * 3^k; the first above 1/2 is 1e-4 * 3^8 = 0.6561, and the solution is that
+    /// of P + delta I: d2 = 0.25, d1 = (1 + 0.75 (c + delta)) / (1 + c + 2 delta),
+    /// d3 = 0.75 - d1, z0 = -(c + delta) d3 and z1 = 2 - z0 - (delta - 1) / 4 > 0.
+    #[test]
+    fn full_inertia_correction_shifts_until_the_inertia_is_right() {
+        let c = -2.0;
+        let (mut kkt, _, a, q, mut b) = example();
+        b[3] = 5000.0;
+        let predict = |kkt: &mut ActiveSetKkt| {
+            kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4999.0])
+        };
+        predict(&mut kkt);
+        assert!(kkt
+            .try_solve(&[1.0, -1.0, c], &a, &q, &b, |_| true)
+            .is_none());
+        kkt.set_inertia_correction(InertiaCorrection::Full);
+        predict(&mut kkt);
+        let s = kkt
+            .try_solve(&[1.0, -1.0, c], &a, &q, &b, |_| true)
+            .expect("shifted to the inertia of a minimizer");
+        let delta = SHIFT_FIRST * 3f64.powi(8);
+        assert!((s.shift - delta).abs() < 1e-12 * delta, "shift {}", s.shift);
+        let d1 = (1.0 + 0.75 * (c + delta)) / (1.0 + c + 2.0 * delta);
+        let z0 = -(c + delta) * (0.75 - d1);
+        let z1 = 2.0 - z0 - (delta - 1.0) / 4.0;
+        for (d, e) in s.step.iter().zip([d1, 0.25, 0.75 - d1]) {
+            assert!((d - e).abs() < 1e-10, "{:?}", s.step);
+        }
+        for (z, e) in s.z.iter().zip([z0, z1, 0.0, 0.0]) {
+            assert!((z - e).abs() < 1e-10, "{:?} vs {z0} {z1}", s.z);
+        }
+        // a curvature beyond the largest shift 1e4 is refused
+        let (mut kkt, _, a, q, b) = example();
+        kkt.set_inertia_correction(InertiaCorrection::Full);
+        kkt.predict(&[0.125, 2.125, 0.0, 0.0], &[0.0, 0.0, 10.25, 4.1]);
+        assert!(kkt
+            .try_solve(&[1.0, -1.0, -3e4], &a, &q, &b, |_| true)
             .is_none());
     }
 

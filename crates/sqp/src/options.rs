@@ -40,6 +40,23 @@ pub enum InitialMultipliers {
     LeastSquares,
 }
 
+/// How far the Lagrangian Hessian's step goes before the convexified QP takes over
+/// ([`SqpOptions::exact_hessian_on_prediction`], docs/sqp.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InertiaCorrection {
+    /// The Lagrangian Hessian's step in the local phase only: tried at a scaled constraint
+    /// violation of at most 3e-2, with shifts `delta I` of at most 1e-3 (growth 8 between
+    /// tries), and kept only when its step has positive curvature `d'Hd > 0`.
+    Limited,
+    /// IPOPT's inertia correction everywhere (Waechter & Biegler 2006, Sec. 3.1): the
+    /// Lagrangian Hessian's step is tried at every iteration whose convexification regularized
+    /// the Hessian, at any violation, with shifts up to 1e4 (growth 3 between tries), and kept
+    /// on the inertia of its KKT matrix alone; the convexified QP is solved only when no shift
+    /// gives a minimizer. For problems whose steps the convexification damps too much (orbit
+    /// raising: 19 -> 12 SQP iterations with `filter` and `least-squares`, docs/performance.md).
+    Full,
+}
+
 /// Options of the SQP solver. All tolerances are dimensionless unless stated; the
 /// constraint tolerance is in the units of the constraints.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,6 +131,9 @@ pub struct SqpOptions {
     /// Multiplier estimates of the first exact Hessian (default
     /// [`InitialMultipliers::IdentityQp`]).
     pub initial_multipliers: InitialMultipliers,
+    /// Reach of the Lagrangian Hessian's step (default [`InertiaCorrection::Limited`]).
+    /// [`InertiaCorrection::Full`] needs `exact_hessian_on_prediction`.
+    pub inertia_correction: InertiaCorrection,
 }
 
 impl Default for SqpOptions {
@@ -146,6 +166,7 @@ impl Default for SqpOptions {
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
             initial_multipliers: InitialMultipliers::IdentityQp,
+            inertia_correction: InertiaCorrection::Limited,
         }
     }
 }
@@ -231,6 +252,15 @@ impl SqpOptions {
                 "options.initial_multipliers",
                 "= least-squares needs the active-set solver: set qp_active_set_prediction to \
                  true, or use the identity-QP estimate",
+            ));
+        }
+        if self.inertia_correction == InertiaCorrection::Full
+            && !(self.exact_hessian_on_prediction && self.qp_active_set_prediction)
+        {
+            return Err(InputError::new(
+                "options.inertia_correction",
+                "= full corrects the Lagrangian Hessian's step: set exact_hessian_on_prediction \
+                 and qp_active_set_prediction to true, or use limited",
             ));
         }
         if self.verbosity > 2 {

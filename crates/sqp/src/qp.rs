@@ -17,6 +17,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 
 use crate::active_set::{ActiveSetKkt, PredictedSolution};
 use crate::csc_layout::CscLayout;
+use crate::options::InertiaCorrection;
 use crate::problem::{is_finite_bound, NlpStructure};
 
 /// Where a stored value of A comes from.
@@ -461,6 +462,13 @@ impl QpSubproblem {
     pub fn seed_prediction(&mut self) {
         if let Some(kkt) = self.active_set.as_mut() {
             kkt.seed(&self.b_plain);
+        }
+    }
+
+    /// How far the shifts of [`Self::try_on_prediction`] go.
+    pub fn set_inertia_correction(&mut self, correction: InertiaCorrection) {
+        if let Some(kkt) = self.active_set.as_mut() {
+            kkt.set_inertia_correction(correction);
         }
     }
 

@@ -14,7 +14,9 @@ use crate::filter::{Acceptance, Filter};
 use crate::kkt::kkt_errors;
 use crate::log::{format_record, LogSink, HEADER};
 use crate::merit::{merit, violation_l1, violation_max};
-use crate::options::{Globalization, HessianMode, InitialMultipliers, SqpOptions};
+use crate::options::{
+    Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions,
+};
 use crate::problem::{InputError, Nlp, NlpStructure};
 use crate::qp::{QpKind, QpOutcome, QpSolution, QpSubproblem};
 use crate::result::{
@@ -206,7 +208,8 @@ impl<'a> Run<'a> {
             Some(b) => b.pattern(),
             None => entries,
         };
-        let qp = QpSubproblem::new(st, &entries, settings, opt.qp_active_set_prediction);
+        let mut qp = QpSubproblem::new(st, &entries, settings, opt.qp_active_set_prediction);
+        qp.set_inertia_correction(opt.inertia_correction);
         let layout = &qp.hessian_layout;
         // the user's Hessian pattern is part of the QP layout only in exact mode
         let hessian_position = if bfgs.is_none() {
@@ -508,8 +511,10 @@ impl<'a> Run<'a> {
     /// Lagrangian Hessian itself, solved on the predicted active set: accepted when it ends
     /// at a KKT point whose factorization has the inertia of a minimizer on its working set
     /// (the reduced Hessian positive definite there, which the stage-wise test does not see
-    /// when curvature is negative within a stage but positive overall) and the curvature
-    /// along the step is positive (the merit function's slope needs it). The step is then
+    /// when curvature is negative within a stage but positive overall) and, with the limited
+    /// [`InertiaCorrection`], the curvature along the step is positive (the merit
+    /// function's slope needs it; the full correction, meant for the filter search, asks
+    /// for the inertia alone, as IPOPT). The step is then
     /// Newton's, with its multipliers. The caller checks that the Hessian was regularized and
     /// `exact_hessian_on_prediction` is on.
     fn exact_hessian_step(&mut self) -> Option<QpSolution> {
@@ -519,9 +524,12 @@ impl<'a> Run<'a> {
             &self.hessian_cols,
             &self.lagrangian_hessian,
         );
-        let accepted = self
-            .qp
-            .try_on_prediction(hessian, |d| quadratic_form(rows, cols, hessian, d) > 0.0);
+        // with the full correction the inertia alone decides (IPOPT); the limited one also
+        // asks for positive curvature along the step
+        let full = self.opt.inertia_correction == InertiaCorrection::Full;
+        let accepted = self.qp.try_on_prediction(hessian, |d| {
+            full || quadratic_form(rows, cols, hessian, d) > 0.0
+        });
         self.timings.qp_solve += t.elapsed().as_secs_f64();
         if accepted.is_some() {
             self.log.line(
@@ -818,7 +826,8 @@ impl<'a> Run<'a> {
                 let exact_tried = exact_allowed
                     && !elastic
                     && shift == 0.0
-                    && kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
+                    && (kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
+                        || self.opt.inertia_correction == InertiaCorrection::Full)
                     && self.regularized
                     && self.opt.exact_hessian_on_prediction;
                 // after a step from Clarabel's QP the previous active set is a poor guess:

@@ -5,7 +5,8 @@
 mod common;
 
 use ascent_sqp::{
-    Globalization, HessianMode, InitialMultipliers, Sqp, SqpOptions, SqpResult, SqpStatus,
+    Globalization, HessianMode, InertiaCorrection, InitialMultipliers, Sqp, SqpOptions, SqpResult,
+    SqpStatus,
 };
 use common::hs_problems::{hock_schittkowski_problems, HsProblem};
 use common::DenseAdNlp;
@@ -301,6 +302,37 @@ fn hock_schittkowski_with_least_squares_initial_multipliers() {
     assert!(results.len() >= 15);
     let total: usize = results.iter().map(|(_, r)| r.iterations).sum();
     println!("least-squares initial multipliers: {total} iterations");
+}
+
+/// IPOPT's inertia correction everywhere (`inertia_correction = Full`) with the filter line
+/// search and least-squares multipliers, the combination the orbit-raising file uses,
+/// reaches every published optimum as well.
+#[test]
+fn hock_schittkowski_with_the_full_inertia_correction() {
+    let results = run_set_with(&SqpOptions {
+        inertia_correction: InertiaCorrection::Full,
+        globalization: Globalization::FilterLineSearch,
+        initial_multipliers: InitialMultipliers::LeastSquares,
+        ..SqpOptions::default()
+    });
+    assert!(results.len() >= 15);
+    let total: usize = results.iter().map(|(_, r)| r.iterations).sum();
+    println!("full inertia correction: {total} iterations");
+}
+
+/// The full correction acts on the Lagrangian Hessian's try; with the try switched off the
+/// options are refused with the field named.
+#[test]
+fn full_inertia_correction_needs_the_lagrangian_hessian_try() {
+    let e = SqpOptions {
+        inertia_correction: InertiaCorrection::Full,
+        exact_hessian_on_prediction: false,
+        ..SqpOptions::default()
+    }
+    .validate()
+    .unwrap_err();
+    assert_eq!(e.field, "options.inertia_correction");
+    assert!(e.message.contains("exact_hessian_on_prediction"), "{e}");
 }
 
 /// The least-squares estimate needs the active-set solver's factorization; without it the

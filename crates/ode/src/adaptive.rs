@@ -47,7 +47,12 @@ pub(crate) fn integrate_adaptive<S: OdeSystem>(
     if length == 0.0 {
         return Ok((sequence, stats));
     }
-    let interval = IntervalData { t0, length, p };
+    let interval = IntervalData {
+        t0,
+        length,
+        fixed_length: false,
+        p,
+    };
     let span = length.abs();
     let exponent = error_exponent(tableau);
     let mut buf = StageBuffers::new(tableau, nx);
@@ -81,7 +86,7 @@ pub(crate) fn integrate_adaptive<S: OdeSystem>(
         let stages = 1..tableau.solution_stages();
         evaluate_stages(system, tableau, &interval, position, x, stages, &mut buf)
             .map_err(|e| fail(IntegrationErrorKind::Rhs(e.0), s, x))?;
-        combine_solution(tableau, length, position, x, &buf, &mut x_new);
+        combine_solution(tableau, &interval, position, x, &buf, &mut x_new);
         stats.rhs_evaluations += tableau.solution_stages() - 1;
         let err = if all_finite(&x_new) && all_finite(&buf.k) {
             if tableau.fsal {

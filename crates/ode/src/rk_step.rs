@@ -38,7 +38,23 @@ pub(crate) struct StepPosition {
 pub(crate) struct IntervalData<'a, D> {
     pub t0: f64,
     pub length: D,
+    /// The length carries no derivatives (not a differentiated input): steps are then
+    /// scaled by its value, `k * h.re()`, which gives the same numbers as the product rule
+    /// with a constant, `h * k`, without its derivative terms.
+    pub fixed_length: bool,
     pub p: &'a [D],
+}
+
+impl<D: Scalar> IntervalData<'_, D> {
+    /// `h * k` for a step of size `h`.
+    #[inline]
+    fn step_times(&self, h: D, k: D) -> D {
+        if self.fixed_length {
+            k * h.re()
+        } else {
+            h * k
+        }
+    }
 }
 
 impl<D: Scalar> IntervalData<'_, D> {
@@ -70,7 +86,7 @@ pub(crate) fn evaluate_stages<S: OdeSystem, D: Scalar>(
                     acc += buf.k[j * nx + m] * aij;
                 }
             }
-            *xs = x[m] + h * acc;
+            *xs = x[m] + interval.step_times(h, acc);
         }
         let t = interval.time_at(position.s + tableau.c[i] * position.sigma);
         let k_i = &mut buf.k[i * nx..(i + 1) * nx];
@@ -82,14 +98,14 @@ pub(crate) fn evaluate_stages<S: OdeSystem, D: Scalar>(
 /// Writes the step's new state `x + h * sum b_i k_i` into `x_new`.
 pub(crate) fn combine_solution<D: Scalar>(
     tableau: &ButcherTableau,
-    interval_length: D,
+    interval: &IntervalData<'_, D>,
     position: StepPosition,
     x: &[D],
     buf: &StageBuffers<D>,
     x_new: &mut [D],
 ) {
     let nx = x.len();
-    let h = interval_length * position.sigma;
+    let h = interval.length * position.sigma;
     for m in 0..nx {
         let mut acc = D::zero();
         for (j, &bj) in tableau.b[..tableau.solution_stages()].iter().enumerate() {
@@ -97,7 +113,7 @@ pub(crate) fn combine_solution<D: Scalar>(
                 acc += buf.k[j * nx + m] * bj;
             }
         }
-        x_new[m] = x[m] + h * acc;
+        x_new[m] = x[m] + interval.step_times(h, acc);
     }
 }
 

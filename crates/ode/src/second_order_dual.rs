@@ -1508,6 +1508,7 @@ mod tests {
         let values = steps.propagate(&Pendulum, 0.1, length, &x0, &p).unwrap();
         let inputs = [x0[0], x0[1], x0[2], p[0]];
         let z = seeded(&inputs, Ours::variable);
+        let (z_ours, z_ours_p) = (z[..3].to_vec(), z[3..].to_vec());
         let ours = steps
             .propagate(&Pendulum, 0.1, Ours::constant(length), &z[..3], &z[3..])
             .unwrap();
@@ -1524,6 +1525,20 @@ mod tests {
                 &parts_of_reference(&reference[k]),
                 1e-12,
             );
+        }
+        // a fixed length scales the steps by its value: the same numbers bit for bit as the
+        // product rule with a constant length, value, gradient and Hessian
+        let fixed = steps
+            .propagate_fixed_length(&Pendulum, 0.1, length, &z_ours, &z_ours_p)
+            .unwrap();
+        for k in 0..3 {
+            assert_eq!(fixed[k].re.to_bits(), ours[k].re.to_bits(), "state {k}");
+            for (a, b) in fixed[k].gradient.iter().zip(&ours[k].gradient) {
+                assert_eq!(a.to_bits(), b.to_bits(), "state {k} gradient");
+            }
+            for (a, b) in fixed[k].hessian.iter().zip(&ours[k].hessian) {
+                assert_eq!(a.to_bits(), b.to_bits(), "state {k} Hessian");
+            }
         }
     }
 }

@@ -207,6 +207,23 @@ impl StepSequence {
         Ok(FirstOrderSensitivity { x_end, jacobian })
     }
 
+    /// Replays the steps on seeded inputs; when the length is not among the selected inputs
+    /// it is passed as a fixed value ([`StepSequence::propagate_fixed_length`]).
+    fn propagate_seeded<S: OdeSystem, D: Scalar>(
+        &self,
+        system: &S,
+        a: &PassArgs<'_>,
+        length: D,
+        xs: &[D],
+        ps: &[D],
+    ) -> Result<Vec<D>, IntegrationError> {
+        if a.inputs.contains(&(a.x0.len() + a.p.len())) {
+            self.propagate(system, a.t0, length, xs, ps)
+        } else {
+            self.propagate_fixed_length(system, a.t0, a.length, xs, ps)
+        }
+    }
+
     /// The first-order pass on num-dual's [`DualSVec64<M>`], `M` = number of selected
     /// inputs (`a.inputs`, their indices in `(x0, p, length)`): one pass for the whole
     /// Jacobian instead of one [`Dual64`] pass per input.
@@ -224,7 +241,7 @@ impl StepSequence {
                 None => x,
             }
         });
-        let end = self.propagate(system, a.t0, len, &xs, &ps)?;
+        let end = self.propagate_seeded(system, a, len, &xs, &ps)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         for (k, e) in end.iter().enumerate() {
             if let Some(g) = e.eps.0.as_ref() {
@@ -338,7 +355,7 @@ impl StepSequence {
                 None => SecondOrderDual::<M, L>::constant(v),
             }
         });
-        let end = self.propagate(system, a.t0, len, &xs, &ps)?;
+        let end = self.propagate_seeded(system, a, len, &xs, &ps)?;
         let mut jacobian = DenseMatrix::zeros(nx, nz);
         let mut hessians = vec![DenseMatrix::zeros(nz, nz); nx];
         for (k, e) in end.iter().enumerate() {

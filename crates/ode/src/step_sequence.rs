@@ -72,6 +72,28 @@ impl StepSequence {
         Ok(x)
     }
 
+    /// As [`Self::propagate`] for a length that is not differentiated: the derivative passes
+    /// then scale each step by the length's value instead of applying the product rule to a
+    /// constant (the same numbers, fewer operations; a fixed final time).
+    pub fn propagate_fixed_length<S: OdeSystem, D: Scalar>(
+        &self,
+        system: &S,
+        t0: f64,
+        length: f64,
+        x0: &[D],
+        p: &[D],
+    ) -> Result<Vec<D>, IntegrationError> {
+        let mut x = x0.to_vec();
+        let interval = IntervalData {
+            t0,
+            length: D::from(length),
+            fixed_length: true,
+            p,
+        };
+        self.replay(system, &interval, &mut x, |_, _| {})?;
+        Ok(x)
+    }
+
     /// Replays the steps in place on `x`, calling `at_step_end(s, x)` after each step with the
     /// interval fraction `s` reached.
     pub fn propagate_with<S: OdeSystem, D: Scalar>(
@@ -81,11 +103,26 @@ impl StepSequence {
         length: D,
         x: &mut [D],
         p: &[D],
+        at_step_end: impl FnMut(f64, &[D]),
+    ) -> Result<(), IntegrationError> {
+        let interval = IntervalData {
+            t0,
+            length,
+            fixed_length: false,
+            p,
+        };
+        self.replay(system, &interval, x, at_step_end)
+    }
+
+    fn replay<S: OdeSystem, D: Scalar>(
+        &self,
+        system: &S,
+        interval: &IntervalData<'_, D>,
+        x: &mut [D],
         mut at_step_end: impl FnMut(f64, &[D]),
     ) -> Result<(), IntegrationError> {
         let tableau = self.tableau;
         let nx = x.len();
-        let interval = IntervalData { t0, length, p };
         let mut buf = StageBuffers::new(tableau, nx);
         let mut x_new = vec![D::zero(); nx];
         let boundaries = self.boundaries();
@@ -100,7 +137,7 @@ impl StepSequence {
             evaluate_stages(
                 system,
                 tableau,
-                &interval,
+                interval,
                 position,
                 x,
                 0..tableau.solution_stages(),
@@ -110,7 +147,7 @@ impl StepSequence {
             if !all_finite(&buf.k) {
                 return Err(fail(IntegrationErrorKind::NonFinite, x));
             }
-            combine_solution(tableau, length, position, x, &buf, &mut x_new);
+            combine_solution(tableau, interval, position, x, &buf, &mut x_new);
             if !all_finite(&x_new) {
                 return Err(fail(IntegrationErrorKind::NonFinite, x));
             }

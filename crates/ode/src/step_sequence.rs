@@ -67,9 +67,13 @@ impl StepSequence {
         x0: &[D],
         p: &[D],
     ) -> Result<Vec<D>, IntegrationError> {
-        let mut x = x0.to_vec();
-        self.propagate_with(system, t0, length, &mut x, p, |_, _| {})?;
-        Ok(x)
+        let interval = IntervalData {
+            t0,
+            length,
+            fixed_length: false,
+            p,
+        };
+        self.end_state(system, &interval, x0)
     }
 
     /// As [`Self::propagate`] for a length that is not differentiated: the derivative passes
@@ -83,14 +87,24 @@ impl StepSequence {
         x0: &[D],
         p: &[D],
     ) -> Result<Vec<D>, IntegrationError> {
-        let mut x = x0.to_vec();
         let interval = IntervalData {
             t0,
             length: D::from(length),
             fixed_length: true,
             p,
         };
-        self.replay(system, &interval, &mut x, |_, _| {})?;
+        self.end_state(system, &interval, x0)
+    }
+
+    /// The state at the end of the steps from `x0`.
+    fn end_state<S: OdeSystem, D: Scalar>(
+        &self,
+        system: &S,
+        interval: &IntervalData<'_, D>,
+        x0: &[D],
+    ) -> Result<Vec<D>, IntegrationError> {
+        let mut x = x0.to_vec();
+        self.replay(system, interval, &mut x, |_, _| {})?;
         Ok(x)
     }
 

@@ -524,11 +524,9 @@ impl<'a> Run<'a> {
             &self.hessian_cols,
             &self.lagrangian_hessian,
         );
-        // with the full correction the inertia alone decides (IPOPT); the limited one also
-        // asks for positive curvature along the step
-        let full = self.opt.inertia_correction == InertiaCorrection::Full;
+        let curvature_test = self.opt.inertia_correction.curvature_test();
         let accepted = self.qp.try_on_prediction(hessian, |d| {
-            full || quadratic_form(rows, cols, hessian, d) > 0.0
+            !curvature_test || quadratic_form(rows, cols, hessian, d) > 0.0
         });
         self.timings.qp_solve += t.elapsed().as_secs_f64();
         if accepted.is_some() {
@@ -826,8 +824,7 @@ impl<'a> Run<'a> {
                 let exact_tried = exact_allowed
                     && !elastic
                     && shift == 0.0
-                    && (kkt.primal_infeasibility <= EXACT_STEP_VIOLATION
-                        || self.opt.inertia_correction == InertiaCorrection::Full)
+                    && kkt.primal_infeasibility <= self.opt.inertia_correction.violation_limit()
                     && self.regularized
                     && self.opt.exact_hessian_on_prediction;
                 // after a step from Clarabel's QP the previous active set is a poor guess:
@@ -1434,6 +1431,24 @@ const MAX_SHIFT_RETRIES: usize = 5;
 /// 1e-1 min-time-to-climb (N = 50) took 28 instead of 26, without a limit SSTO minimum time
 /// (N = 50) 22 instead of 19 (docs/performance.md, item 8).
 const EXACT_STEP_VIOLATION: f64 = 3e-2;
+
+impl InertiaCorrection {
+    /// Largest scaled constraint violation at which the Lagrangian Hessian's step is tried:
+    /// [`EXACT_STEP_VIOLATION`] for the limited correction, none for the full one.
+    fn violation_limit(self) -> f64 {
+        match self {
+            InertiaCorrection::Limited => EXACT_STEP_VIOLATION,
+            InertiaCorrection::Full => f64::INFINITY,
+        }
+    }
+
+    /// Whether the Lagrangian Hessian's step must also have positive curvature `d'Hd > 0`
+    /// (the merit search's slope needs it); the full correction, as IPOPT, asks for the
+    /// inertia alone.
+    fn curvature_test(self) -> bool {
+        self == InertiaCorrection::Limited
+    }
+}
 
 /// d'Hd for the upper-triangle values `h` at (`rows`, `cols`).
 fn quadratic_form(rows: &[usize], cols: &[usize], h: &[f64], d: &[f64]) -> f64 {

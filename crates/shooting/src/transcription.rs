@@ -58,6 +58,44 @@ pub struct Transcription<'a, M: OcpModel> {
     /// The solver's hint ([`Nlp::hessian_expected`](ascent_sqp::Nlp::hessian_expected)):
     /// with `false` the next Jacobians come from a first-order pass.
     pub(crate) hessian_expected: bool,
+    /// The derivative passes' bookkeeping for [`ensure_values`](Self::ensure_values)'s
+    /// speculative second-order pass.
+    speculation: Speculation,
+}
+
+/// When to compute a new point's interval derivatives together with its values (one
+/// second-order pass instead of a value pass now and a second-order pass when the solver
+/// asks for the derivatives): at the solve's first point, and at the first point valued
+/// after a point whose derivatives were asked for once the solver's last
+/// [`FULL_STEP_STREAK`] accepted points were each the first point valued after the previous
+/// one (full steps: every trial is accepted). A miss costs a second-order pass where a
+/// value pass would do.
+#[derive(Clone, Copy, Debug)]
+struct Speculation {
+    /// Speculate at all (the default; off only to compare against).
+    enabled: bool,
+    /// Whether the solver has asked for derivatives yet.
+    started: bool,
+    /// Consecutive points whose derivatives were asked for, each the first point valued
+    /// after the previous one.
+    full_steps: usize,
+    /// New points valued since the last point whose derivatives were asked for.
+    values_since_derivatives: usize,
+}
+
+/// Consecutive full steps before [`Speculation`] starts: 2 (with 1, min-time-to-climb's
+/// alternation of full and cut steps made every other first trial a miss).
+const FULL_STEP_STREAK: usize = 2;
+
+impl Default for Speculation {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            started: false,
+            full_steps: 0,
+            values_since_derivatives: 0,
+        }
+    }
 }
 
 #[derive(Default)]
@@ -71,6 +109,8 @@ pub(crate) struct Cache {
     /// Per interval: the Hessians of every end-state component, when computed with the
     /// Jacobians.
     pub tensors: Option<Vec<SecondOrderTensor>>,
+    /// Whether the solver asked for the derivatives at `x`.
+    pub derivatives_asked: bool,
 }
 
 /// Mayer term and boundary constraints of `z = (x(0), x(tf), p, tf)`: output 0 is the Mayer
@@ -242,6 +282,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             cache: Cache::default(),
             second_order_with_jacobians: false,
             hessian_expected: true,
+            speculation: Speculation::default(),
             endpoint_uses_initial_state: true,
         };
         t.endpoint_uses_initial_state = t.detect_initial_state_dependence();
@@ -696,8 +737,26 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         if self.cache.ends.is_some() {
             return Ok(());
         }
-        let nodes = self.cache.nodes.as_ref().unwrap();
+        self.speculation.values_since_derivatives += 1;
         let method = self.options.integrator;
+        if let Method::Rk4 { steps } = method {
+            if self.speculation_due() {
+                // a failed second-order pass (a non-finite derivative) falls back to the
+                // value pass, whose own errors are the ones to report
+                if let Ok(tensors) = self.uniform_tensors(steps.max(1)) {
+                    let (ends, tensors): (Vec<_>, Vec<_>) = tensors
+                        .into_iter()
+                        .map(|(seq, t)| ((seq, t.x_end.clone()), t))
+                        .unzip();
+                    self.cache.ends = Some(ends);
+                    self.cache.jacobians =
+                        Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
+                    self.cache.tensors = Some(tensors);
+                    return Ok(());
+                }
+            }
+        }
+        let nodes = self.cache.nodes.as_ref().unwrap();
         let ends = self.map_intervals(|k| {
             let system = self.interval_system(k);
             let (x0, p) = self.interval_point(nodes, k);
@@ -720,8 +779,44 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         Ok(())
     }
 
+    /// Whether the point being valued gets its derivatives now ([`Speculation`]): the
+    /// solver will ask for second-order derivatives with the Jacobians, this is the first
+    /// point valued since the last derivatives, and it is the solve's first point or the
+    /// last [`FULL_STEP_STREAK`] accepted points were first trials.
+    fn speculation_due(&self) -> bool {
+        let s = &self.speculation;
+        s.enabled
+            && (!s.started || s.full_steps >= FULL_STEP_STREAK)
+            && s.values_since_derivatives == 1
+            && self.second_order_with_jacobians
+            && self.hessian_expected
+    }
+
+    /// Records that the solver asks for the derivatives at the cached point (once per point).
+    fn note_derivatives_asked(&mut self) {
+        if !self.cache.derivatives_asked {
+            self.cache.derivatives_asked = true;
+            let s = &mut self.speculation;
+            s.started = true;
+            s.full_steps = if s.values_since_derivatives == 1 {
+                s.full_steps + 1
+            } else {
+                0
+            };
+            s.values_since_derivatives = 0;
+        }
+    }
+
+    /// Turns the speculative second-order pass of [`ensure_values`](Self::ensure_values) on
+    /// (the default) or off. Results are the same bit for bit either way (the pass's values
+    /// are the value pass's); only the work differs.
+    pub fn set_speculative_derivatives(&mut self, on: bool) {
+        self.speculation.enabled = on;
+    }
+
     pub(crate) fn ensure_jacobians(&mut self, x: &[f64]) -> Result<(), EvalError> {
         self.ensure_values(x)?;
+        self.note_derivatives_asked();
         if self.cache.jacobians.is_some() {
             return Ok(());
         }
@@ -749,23 +844,36 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// Per interval: end state, Jacobian and every end-state Hessian at the cached point
     /// (one vector second-order pass per interval; values must be cached).
     pub(crate) fn interval_tensors(&self) -> Result<Vec<SecondOrderTensor>, EvalError> {
-        let nodes = self.cache.nodes.as_ref().unwrap();
         let ends = self.cache.ends.as_ref().unwrap();
+        self.map_intervals(|k| self.interval_tensor(k, &ends[k].0))
+    }
+
+    /// Per interval: the uniform steps of `steps` RK4 steps and their second-order pass (end
+    /// state, Jacobian and every end-state Hessian) at the cached nodes, without a value
+    /// pass first.
+    fn uniform_tensors(
+        &self,
+        steps: usize,
+    ) -> Result<Vec<(StepSequence, SecondOrderTensor)>, EvalError> {
+        let tableau = self.options.integrator.tableau();
         self.map_intervals(|k| {
-            let system = self.interval_system(k);
-            let (x0, p) = self.interval_point(nodes, k);
-            ends[k]
-                .0
-                .second_order_tensor_selected(
-                    &system,
-                    0.0,
-                    1.0,
-                    &x0,
-                    &p,
-                    &self.interval_selection(k),
-                )
-                .map_err(|e| eval_error(k, e))
+            let seq = StepSequence::uniform(tableau, steps);
+            let tensor = self.interval_tensor(k, &seq)?;
+            Ok((seq, tensor))
         })
+    }
+
+    /// Interval k's second-order pass over the steps `seq` at the cached nodes.
+    fn interval_tensor(
+        &self,
+        k: usize,
+        seq: &StepSequence,
+    ) -> Result<SecondOrderTensor, EvalError> {
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let system = self.interval_system(k);
+        let (x0, p) = self.interval_point(nodes, k);
+        seq.second_order_tensor_selected(&system, 0.0, 1.0, &x0, &p, &self.interval_selection(k))
+            .map_err(|e| eval_error(k, e))
     }
 
     /// Computes the interval second derivatives together with the Jacobians (one pass per

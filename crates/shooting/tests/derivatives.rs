@@ -269,3 +269,67 @@ fn jacobian_and_hessian_do_not_depend_on_the_hessian_hint() {
     close(&h1, &h0, "hessian");
     assert!(j1.iter().any(|v| *v != 0.0) && h1.iter().any(|v| *v != 0.0));
 }
+
+/// The speculative second-order pass (a new point's derivatives computed with its values,
+/// while the solver takes full steps) changes no number: along a solver-like sequence (a
+/// first point, an accepted first trial, two accepted first trials, a rejected trial and
+/// its accepted retry) the objective, constraints, gradient, Jacobian and Lagrangian
+/// Hessian equal those of separate value and derivative passes bit for bit.
+#[test]
+fn speculative_derivatives_equal_the_separate_passes_bit_for_bit() {
+    let run = |speculate: bool| {
+        let mut t = transcription(ControlParameterization::PiecewiseLinear, false);
+        t.set_second_order_with_jacobians(true);
+        t.set_speculative_derivatives(speculate);
+        let st = t.structure();
+        let lambda: Vec<f64> = (0..st.constraints())
+            .map(|i| 0.5 - 0.13 * i as f64)
+            .collect();
+        let base = point(st.variables);
+        let at = |s: f64| -> Vec<f64> {
+            base.iter()
+                .enumerate()
+                .map(|(i, v)| v + s * 0.01 * (1.0 + (i % 3) as f64))
+                .collect()
+        };
+        // (step, derivatives asked): the first point, three accepted first trials (the
+        // speculation starts after two), a rejected trial (step 5); then its accepted
+        // retry (step 4) and one more accepted first trial (step 6)
+        let sequence = [
+            (0.0, true),
+            (1.0, true),
+            (2.0, true),
+            (3.0, true),
+            (5.0, false),
+        ];
+        let mut out = Vec::new();
+        let mut visit = |t: &mut Transcription<'_, Everything>, x: &[f64], derivatives: bool| {
+            let mut c = vec![0.0; st.constraints()];
+            let f = t.objective(x).unwrap();
+            t.constraints(x, &mut c).unwrap();
+            out.push(f);
+            out.extend(c);
+            if derivatives {
+                let mut g = vec![0.0; st.variables];
+                t.gradient(x, &mut g).unwrap();
+                let mut jac = vec![0.0; st.jacobian_pattern.len()];
+                t.jacobian_values(x, &mut jac).unwrap();
+                let mut hv = vec![0.0; st.hessian_pattern.len()];
+                t.lagrangian_hessian_values(x, 0.7, &lambda, &mut hv)
+                    .unwrap();
+                out.extend(g.into_iter().chain(jac).chain(hv));
+            }
+        };
+        for (s, derivatives) in sequence {
+            visit(&mut t, &at(s), derivatives);
+        }
+        visit(&mut t, &at(4.0), true);
+        visit(&mut t, &at(6.0), true);
+        out
+    };
+    let (separate, speculative) = (run(false), run(true));
+    assert_eq!(separate.len(), speculative.len());
+    for (k, (a, b)) in separate.iter().zip(&speculative).enumerate() {
+        assert_eq!(a.to_bits(), b.to_bits(), "entry {k}: {a} vs {b}");
+    }
+}

@@ -3,7 +3,7 @@
 //! beyond its stated tolerance (ascent_compare::tolerance).
 //!
 //! Regenerate the baselines on purpose with
-//! `ASCENT_WRITE_BASELINES=1 cargo test --release -p ascent-tests --test ssto_regression`
+//! `ASCENT_WRITE_BASELINES=1 cargo test --profile release-test -p ascent-tests --test ssto_regression`
 //! (or `ascent compare --write-baselines`), and commit the file with the reason.
 
 use ascent_compare::{run_comparison, Baselines, CompareOptions};
@@ -21,7 +21,7 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
         .comparison;
     let current = Baselines::from_comparison(
         &comparison,
-        "ASCENT_WRITE_BASELINES=1 cargo test --release -p ascent-tests --test ssto_regression",
+        "ASCENT_WRITE_BASELINES=1 cargo test --profile release-test -p ascent-tests --test ssto_regression",
     );
     for p in &comparison.problems {
         for f in &p.full {

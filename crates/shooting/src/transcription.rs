@@ -74,6 +74,8 @@ pub struct Transcription<'a, M: OcpModel> {
 struct Speculation {
     /// Speculate at all (the default; off only to compare against).
     enabled: bool,
+    /// Every interval's second-order pass has at most [`SPECULATION_MAX_INPUTS`] inputs.
+    affordable: bool,
     /// Whether the solver has asked for derivatives yet.
     started: bool,
     /// Consecutive points whose derivatives were asked for, each the first point valued
@@ -83,6 +85,14 @@ struct Speculation {
     values_since_derivatives: usize,
 }
 
+/// The most inputs of an interval's second-order pass for [`Speculation`]. A
+/// `SecondOrderDual<M, L>` operation costs about 1 + M + M(M + 1)/2 value operations (28 at
+/// M = 6, 36 at M = 7), so with many inputs the misses (a rejected trial) and the likely
+/// last point (where the Jacobian alone would do) cost more than the value passes saved:
+/// SSTO's intervals (M = 7) took 0.6-1.2% more instructions with speculation,
+/// min-time-to-climb's (M = 6) 1.2% fewer (docs/performance.md, speed-up 23).
+const SPECULATION_MAX_INPUTS: usize = 6;
+
 /// Consecutive full steps before [`Speculation`] starts: 2 (with 1, min-time-to-climb's
 /// alternation of full and cut steps made every other first trial a miss).
 const FULL_STEP_STREAK: usize = 2;
@@ -91,6 +101,7 @@ impl Default for Speculation {
     fn default() -> Self {
         Self {
             enabled: true,
+            affordable: true,
             started: false,
             full_steps: 0,
             values_since_derivatives: 0,
@@ -290,6 +301,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         t.constraint_scale = t.build_constraint_scale();
         t.jacobian_pattern = t.build_jacobian_pattern();
         t.build_hessian_pattern();
+        t.speculation.affordable = (0..n).all(|k| {
+            let inputs = t.interval_selection(k).iter().filter(|&&v| v).count();
+            inputs <= SPECULATION_MAX_INPUTS
+        });
         Ok(t)
     }
 
@@ -786,6 +801,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     fn speculation_due(&self) -> bool {
         let s = &self.speculation;
         s.enabled
+            && s.affordable
             && (!s.started || s.full_steps >= FULL_STEP_STREAK)
             && s.values_since_derivatives == 1
             && self.second_order_with_jacobians
@@ -808,10 +824,13 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     }
 
     /// Turns the speculative second-order pass of [`ensure_values`](Self::ensure_values) on
-    /// (the default) or off. Results are the same bit for bit either way (the pass's values
-    /// are the value pass's); only the work differs.
+    /// whatever the intervals' inputs (`true`) or off (`false`); by default it is on when
+    /// every interval's pass has at most [`SPECULATION_MAX_INPUTS`] inputs. Results are the
+    /// same bit for bit while the solver expects Hessians (the pass's values are the value
+    /// pass's); only the work differs.
     pub fn set_speculative_derivatives(&mut self, on: bool) {
         self.speculation.enabled = on;
+        self.speculation.affordable = true;
     }
 
     pub(crate) fn ensure_jacobians(&mut self, x: &[f64]) -> Result<(), EvalError> {

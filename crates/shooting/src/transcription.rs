@@ -72,10 +72,10 @@ pub struct Transcription<'a, M: OcpModel> {
 /// value pass would do.
 #[derive(Clone, Copy, Debug)]
 struct Speculation {
-    /// Speculate at all (the default; off only to compare against).
+    /// Speculate at all: by default when every interval's second-order pass has at most
+    /// [`SPECULATION_MAX_INPUTS`] inputs, else as set by
+    /// [`Transcription::set_speculative_derivatives`].
     enabled: bool,
-    /// Every interval's second-order pass has at most [`SPECULATION_MAX_INPUTS`] inputs.
-    affordable: bool,
     /// Whether the solver has asked for derivatives yet.
     started: bool,
     /// Consecutive points whose derivatives were asked for, each the first point valued
@@ -101,7 +101,6 @@ impl Default for Speculation {
     fn default() -> Self {
         Self {
             enabled: true,
-            affordable: true,
             started: false,
             full_steps: 0,
             values_since_derivatives: 0,
@@ -301,7 +300,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         t.constraint_scale = t.build_constraint_scale();
         t.jacobian_pattern = t.build_jacobian_pattern();
         t.build_hessian_pattern();
-        t.speculation.affordable = (0..n).all(|k| {
+        t.speculation.enabled = (0..n).all(|k| {
             let inputs = t.interval_selection(k).iter().filter(|&&v| v).count();
             inputs <= SPECULATION_MAX_INPUTS
         });
@@ -764,9 +763,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                         .map(|(seq, t)| ((seq, t.x_end.clone()), t))
                         .unzip();
                     self.cache.ends = Some(ends);
-                    self.cache.jacobians =
-                        Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
-                    self.cache.tensors = Some(tensors);
+                    self.cache_tensors(tensors);
                     return Ok(());
                 }
             }
@@ -801,7 +798,6 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     fn speculation_due(&self) -> bool {
         let s = &self.speculation;
         s.enabled
-            && s.affordable
             && (!s.started || s.full_steps >= FULL_STEP_STREAK)
             && s.values_since_derivatives == 1
             && self.second_order_with_jacobians
@@ -830,7 +826,6 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// pass's); only the work differs.
     pub fn set_speculative_derivatives(&mut self, on: bool) {
         self.speculation.enabled = on;
-        self.speculation.affordable = true;
     }
 
     pub(crate) fn ensure_jacobians(&mut self, x: &[f64]) -> Result<(), EvalError> {
@@ -841,8 +836,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
         if self.second_order_with_jacobians && self.hessian_expected {
             let tensors = self.interval_tensors()?;
-            self.cache.jacobians = Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
-            self.cache.tensors = Some(tensors);
+            self.cache_tensors(tensors);
             return Ok(());
         }
         let nodes = self.cache.nodes.as_ref().unwrap();
@@ -858,6 +852,12 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         })?;
         self.cache.jacobians = Some(jacobians);
         Ok(())
+    }
+
+    /// Caches the second-order passes' Jacobians and tensors at the cached point.
+    fn cache_tensors(&mut self, tensors: Vec<SecondOrderTensor>) {
+        self.cache.jacobians = Some(tensors.iter().map(|t| t.jacobian.clone()).collect());
+        self.cache.tensors = Some(tensors);
     }
 
     /// Per interval: end state, Jacobian and every end-state Hessian at the cached point

@@ -109,6 +109,7 @@ fn result_history_matches_the_iteration_log() {
         );
         assert_eq!(flag("elastic"), flags.contains('e'), "{words:?}");
         assert_eq!(flag("lagrangian_hessian"), flags.contains('x'), "{words:?}");
+        assert_eq!(flag("speculative_qp"), flags.contains('c'), "{words:?}");
         assert_eq!(
             flag("predicted_active_set"),
             flags.contains('a'),
@@ -216,6 +217,71 @@ fn goddard_reaches_the_published_altitude() {
         error(last),
         error(before)
     );
+}
+
+/// The result JSON without its timing.
+fn without_timing(mut r: Value) -> Value {
+    r.as_object_mut().unwrap().remove("solve_seconds");
+    r
+}
+
+/// The path of the first entry where `a` and `b` differ, with both values.
+fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => x
+            .iter()
+            .find_map(|(k, v)| first_difference(v, y.get(k)?, &format!("{path}.{k}"))),
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (v, w))| first_difference(v, w, &format!("{path}[{i}]"))),
+        _ => (a != b).then(|| format!("{path}: {a} against {b}")),
+    }
+}
+
+#[test]
+fn goddard_speculative_qp_solves_change_no_number() {
+    // Goddard's iterations 1 and 2 follow QPs that Clarabel solved, and their predicted
+    // active sets fail: with qp_speculation (the default) those QPs' Clarabel solves start
+    // on the pool's second thread while the predictions are tried. The answers must be the
+    // serial ones bit for bit (JSON numbers printed in full), only the flag differs.
+    let (code, on) = solve("goddard", &[]);
+    assert_eq!(code, 0);
+    let dir = scratch("goddard-serial-qp");
+    let mut file: Value =
+        serde_json::from_str(&std::fs::read_to_string(problem("goddard")).unwrap()).unwrap();
+    file["solver"]["qp_speculation"] = Value::Bool(false);
+    let input = dir.join("goddard-serial-qp.json");
+    std::fs::write(&input, serde_json::to_string(&file).unwrap()).unwrap();
+    let out = dir.join("result.json");
+    let o = ascent(&[
+        "solve",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    let off: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let used = |r: &Value| {
+        r["history"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|h| h["speculative_qp"] == true)
+            .count()
+    };
+    assert_eq!(used(&off), 0);
+    if std::thread::available_parallelism().map_or(1, |n| n.get()) >= 2 {
+        assert!(used(&on) >= 2, "{} speculative QP solves used", used(&on));
+    }
+    let mut on = without_timing(on);
+    for h in on["history"].as_array_mut().unwrap() {
+        h["speculative_qp"] = Value::Bool(false);
+    }
+    let off = without_timing(off);
+    assert_eq!(first_difference(&on, &off, "result"), None);
+    assert_eq!(on, off);
 }
 
 #[test]

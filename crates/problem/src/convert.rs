@@ -937,6 +937,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         qp_iterative_refinement: s.qp_iterative_refinement,
         qp_active_set_prediction: s.qp_active_set_prediction,
         exact_hessian_on_prediction: s.exact_hessian_on_prediction,
+        qp_speculation: s.qp_speculation,
         initial_multipliers: match s.initial_multipliers {
             InitialMultipliersSpec::IdentityQp => InitialMultipliers::IdentityQp,
             InitialMultipliersSpec::LeastSquares => InitialMultipliers::LeastSquares,

@@ -409,6 +409,10 @@ pub struct SolverSpec {
     /// itself on the predicted active set first (accepted with the inertia of a minimizer;
     /// default true, docs/sqp.md).
     pub exact_hessian_on_prediction: bool,
+    /// After a QP that went to Clarabel, start the next one's Clarabel solve on a second
+    /// thread while its predicted active set is tried (same results bit for bit; default
+    /// true, docs/sqp.md).
+    pub qp_speculation: bool,
     /// Multiplier estimates of the first exact Hessian (default identity-qp, docs/sqp.md).
     pub initial_multipliers: InitialMultipliersSpec,
     /// Reach of the Lagrangian Hessian's step (default limited, docs/sqp.md).
@@ -432,6 +436,7 @@ impl Default for SolverSpec {
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
+            qp_speculation: true,
             initial_multipliers: InitialMultipliersSpec::IdentityQp,
             inertia_correction: InertiaCorrectionSpec::Limited,
             verbosity: 1,

@@ -101,6 +101,10 @@ pub struct IterationRow {
     /// flag `x`).
     #[serde(default)]
     pub lagrangian_hessian: bool,
+    /// A Clarabel solve of the step was started on a second thread while the predicted active
+    /// set was tried, and its answer used (log flag `c`; same numbers as without).
+    #[serde(default)]
+    pub speculative_qp: bool,
 }
 
 /// The result file written by `ascent solve`. Non-finite numbers are written as `null`.
@@ -220,6 +224,7 @@ impl ResultFile {
                     elastic: h.elastic,
                     predicted_active_set: h.predicted_active_set,
                     lagrangian_hessian: h.lagrangian_hessian,
+                    speculative_qp: h.speculative_qp,
                 })
                 .collect(),
         }

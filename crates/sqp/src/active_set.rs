@@ -492,6 +492,11 @@ impl ActiveSetKkt {
         };
     }
 
+    /// True if a working set is predicted (a QP has been solved or the set seeded).
+    pub fn has_prediction(&self) -> bool {
+        self.working.is_some()
+    }
+
     /// A new QP (new linearization): a drifted try of the previous one no longer applies.
     pub fn new_linearization(&mut self) {
         self.try_drifted = false;

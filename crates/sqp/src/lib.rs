@@ -29,6 +29,7 @@ mod merit;
 mod options;
 mod problem;
 mod qp;
+mod qp_speculation;
 mod result;
 mod solver;
 mod static_ldl;

@@ -51,6 +51,9 @@ pub(crate) fn format_record(r: &IterationRecord) -> String {
     if r.lagrangian_hessian {
         info.push('x');
     }
+    if r.speculative_qp {
+        info.push('c');
+    }
     if r.iteration == 0 {
         format!(
             "{:4}  {:15.8e}  {:8.2e}  {:8.2e}  {:8.2e}  {:>8}  {:>8}  {:>5}  {:>8}",

@@ -128,6 +128,11 @@ pub struct SqpOptions {
     /// with the inertia of a minimizer, in the local phase (docs/sqp.md; default true).
     /// Needs `qp_active_set_prediction`.
     pub exact_hessian_on_prediction: bool,
+    /// When the last iteration's QP went to Clarabel, start the next plain QP's Clarabel
+    /// solve on rayon's pool (a second thread) while its predicted active set, and the
+    /// Lagrangian Hessian's, are tried; the results are the same bit for bit, only sooner
+    /// when a try fails (default true; nothing changes with a one-thread pool).
+    pub qp_speculation: bool,
     /// Multiplier estimates of the first exact Hessian (default
     /// [`InitialMultipliers::IdentityQp`]).
     pub initial_multipliers: InitialMultipliers,
@@ -165,6 +170,7 @@ impl Default for SqpOptions {
             qp_iterative_refinement: true,
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
+            qp_speculation: true,
             initial_multipliers: InitialMultipliers::IdentityQp,
             inertia_correction: InertiaCorrection::Limited,
         }

@@ -13,12 +13,13 @@
 //! values change between iterations (Clarabel data updates, presolve off).
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolver, SolverStatus, SupportedConeT};
 
 use crate::active_set::{ActiveSetKkt, PredictedSolution};
 use crate::csc_layout::CscLayout;
 use crate::options::InertiaCorrection;
 use crate::problem::{is_finite_bound, NlpStructure};
+use crate::qp_speculation::{self, ClarabelRun, PlainQpData, QpSpeculation};
 
 /// Where a stored value of A comes from.
 #[derive(Debug, Clone, Copy)]
@@ -186,6 +187,15 @@ pub(crate) struct QpSubproblem {
     /// The plain QP solved on the active set predicted from the previous plain QP
     /// (`None` when the option is off).
     active_set: Option<ActiveSetKkt>,
+    /// Start the plain QP's Clarabel solve on rayon's pool while the predicted active set
+    /// is tried ([`Self::speculate`]).
+    speculative: bool,
+    /// The plain QP's Clarabel solve in flight, with the level-0 plain solver.
+    speculation: Option<QpSpeculation>,
+    /// Clarabel solved a plain QP since the last Jacobian, and before it.
+    interior_point_used: [bool; 2],
+    /// Speculative solves whose answer was used.
+    speculations_used: usize,
 }
 
 /// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
@@ -354,7 +364,86 @@ impl QpSubproblem {
             attempts,
             settings,
             active_set,
+            speculative: false,
+            speculation: None,
+            interior_point_used: [false; 2],
+            speculations_used: 0,
         }
+    }
+
+    /// Whether [`Self::speculate`] starts Clarabel early (default off).
+    pub fn set_speculative(&mut self, on: bool) {
+        self.speculative = on;
+    }
+
+    /// When the last Jacobian's plain QP went to Clarabel, the predicted active set is
+    /// likely to fail again: starts the current plain QP's Clarabel solve on rayon's pool
+    /// (if it has two threads or more), to be taken by [`Self::solve`] if the prediction
+    /// fails. Does nothing when a solve of the same values is already in flight.
+    pub fn speculate(&mut self) {
+        let has_prediction = self
+            .active_set
+            .as_ref()
+            .is_some_and(ActiveSetKkt::has_prediction);
+        if !(self.speculative && self.interior_point_used[1] && has_prediction)
+            || rayon::current_num_threads() < 2
+        {
+            return;
+        }
+        let (p, a, q, b) = (
+            &self.hessian_values,
+            &self.a_plain.values,
+            &self.q_plain,
+            &self.b_plain,
+        );
+        let solver = match self.speculation.take() {
+            Some(s) if s.solves(p, a, q, b) => {
+                self.speculation = Some(s);
+                return;
+            }
+            Some(s) => {
+                s.cancel();
+                s.finish(p, a, q, b).0
+            }
+            None => match self.solvers[0][0].take() {
+                Some(solver) => solver,
+                None => return,
+            },
+        };
+        let data = PlainQpData {
+            p: p.clone(),
+            a: a.clone(),
+            q: q.clone(),
+            b: b.clone(),
+        };
+        self.speculation = Some(QpSpeculation::start(solver, data));
+    }
+
+    /// How many speculative solves have given a QP's answer.
+    pub fn speculations_used(&self) -> usize {
+        self.speculations_used
+    }
+
+    /// Stops a speculative solve that is no longer needed (its solver comes back later).
+    pub fn cancel_speculation(&self) {
+        if let Some(s) = &self.speculation {
+            s.cancel();
+        }
+    }
+
+    /// The level-0 plain solver back from a speculative solve, with its answer if that was
+    /// a solve of the current values.
+    fn speculated_run(&mut self) -> Option<ClarabelRun> {
+        let spec = self.speculation.take()?;
+        let (solver, run) = spec.finish(
+            &self.hessian_values,
+            &self.a_plain.values,
+            &self.q_plain,
+            &self.b_plain,
+        );
+        self.solvers[0][0] = Some(solver);
+        self.speculations_used += usize::from(run.is_some());
+        run
     }
 
     /// Number of constraint rows of the plain QP (constraints and finite bounds).
@@ -364,6 +453,8 @@ impl QpSubproblem {
 
     /// Sets the Jacobian values (user pattern order) into A.
     pub fn set_jacobian(&mut self, jacobian: &[f64]) {
+        self.cancel_speculation();
+        self.interior_point_used = [false, self.interior_point_used[0]];
         self.a_plain.assemble(jacobian);
         self.a_elastic.assemble(jacobian);
     }
@@ -550,67 +641,67 @@ impl QpSubproblem {
                 rho
             }
         };
+        let speculated = match (kind, level) {
+            (QpKind::Plain, 0) => self.speculated_run(),
+            _ => None,
+        };
         let p_values = match kind {
             QpKind::Plain => &self.hessian_values,
             QpKind::Elastic(_) => &self.p_elastic_values,
         };
         let cones = self.cones(kind);
-        let (a, b, q, slot) = match kind {
-            QpKind::Plain => (
-                &self.a_plain,
-                &self.b_plain,
-                &self.q_plain,
-                &mut self.solvers[0],
-            ),
-            QpKind::Elastic(_) => (
-                &self.a_elastic,
-                &self.b_elastic,
-                &self.q_elastic,
-                &mut self.solvers[1],
-            ),
+        let (a, b, q) = match kind {
+            QpKind::Plain => (&self.a_plain, &self.b_plain, &self.q_plain),
+            QpKind::Elastic(_) => (&self.a_elastic, &self.b_elastic, &self.q_elastic),
         };
-        let slot = &mut slot[level];
-        match slot {
-            Some(solver) => {
-                let updated = solver
-                    .update_P(p_values)
-                    .and_then(|_| solver.update_A(&a.values))
-                    .and_then(|_| solver.update_q(q))
-                    .and_then(|_| solver.update_b(b));
-                if let Err(e) = updated {
-                    return QpOutcome::Failed(format!("Clarabel data update failed: {e}"));
-                }
-            }
+        let run = match speculated {
+            Some(run) => run,
             None => {
-                let p_layout = match kind {
-                    QpKind::Plain => self.hessian_layout.clone(),
-                    QpKind::Elastic(_) => self.hessian_layout.with_empty_columns(2 * m),
+                let slot = match kind {
+                    QpKind::Plain => &mut self.solvers[0][level],
+                    QpKind::Elastic(_) => &mut self.solvers[1][level],
                 };
-                let p = CscMatrix::new(
-                    p_layout.rows,
-                    p_layout.cols,
-                    p_layout.colptr,
-                    p_layout.rowval,
-                    p_values.clone(),
-                );
-                let mut settings = self.settings.clone();
-                let attempt = self.attempts[level];
-                settings.iterative_refinement_enable = attempt.refine;
-                if let Some(t) = attempt.relaxed_tolerance {
-                    settings.tol_gap_abs = settings.tol_gap_abs.max(t);
-                    settings.tol_gap_rel = settings.tol_gap_rel.max(t);
-                    settings.tol_feas = settings.tol_feas.max(t);
-                }
-                match DefaultSolver::new(&p, q, &a.csc(), b, &cones, settings) {
-                    Ok(s) => *slot = Some(s),
-                    Err(e) => return QpOutcome::Failed(format!("Clarabel set-up failed: {e}")),
+                match slot {
+                    Some(solver) => {
+                        qp_speculation::update_and_solve(solver, p_values, &a.values, q, b)
+                    }
+                    None => {
+                        let p_layout = match kind {
+                            QpKind::Plain => self.hessian_layout.clone(),
+                            QpKind::Elastic(_) => self.hessian_layout.with_empty_columns(2 * m),
+                        };
+                        let p = CscMatrix::new(
+                            p_layout.rows,
+                            p_layout.cols,
+                            p_layout.colptr,
+                            p_layout.rowval,
+                            p_values.clone(),
+                        );
+                        let mut settings = self.settings.clone();
+                        let attempt = self.attempts[level];
+                        settings.iterative_refinement_enable = attempt.refine;
+                        if let Some(t) = attempt.relaxed_tolerance {
+                            settings.tol_gap_abs = settings.tol_gap_abs.max(t);
+                            settings.tol_gap_rel = settings.tol_gap_rel.max(t);
+                            settings.tol_feas = settings.tol_feas.max(t);
+                        }
+                        match DefaultSolver::new(&p, q, &a.csc(), b, &cones, settings) {
+                            Ok(s) => qp_speculation::solve(slot.insert(s)),
+                            Err(e) => {
+                                return QpOutcome::Failed(format!("Clarabel set-up failed: {e}"))
+                            }
+                        }
+                    }
                 }
             }
+        };
+        if let Some(e) = run.update_error {
+            return QpOutcome::Failed(e);
         }
-        let solver = slot.as_mut().expect("solver was just created");
-        solver.solve();
-        let status = solver.solution.status;
-        let reduced_accuracy = match status {
+        if kind == QpKind::Plain {
+            self.interior_point_used[0] = true;
+        }
+        let reduced_accuracy = match run.status {
             SolverStatus::Solved => false,
             SolverStatus::AlmostSolved => true,
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
@@ -619,19 +710,19 @@ impl QpSubproblem {
             other => {
                 return QpOutcome::Failed(format!(
                     "Clarabel returned {other:?} after {} iterations",
-                    solver.solution.iterations
+                    run.iterations
                 ))
             }
         };
-        let x = &solver.solution.x;
-        let z: Vec<f64> = solver.solution.z.iter().map(|v| v * scale).collect();
+        let x = &run.x;
+        let z: Vec<f64> = run.z.iter().map(|v| v * scale).collect();
         if x.iter().chain(z.iter()).any(|v| !v.is_finite()) {
             return QpOutcome::Failed("Clarabel returned a non-finite solution".into());
         }
         if let (QpKind::Plain, Some(kkt)) = (kind, self.active_set.as_mut()) {
-            kkt.predict(&z, &solver.solution.s);
+            kkt.predict(&z, &run.s);
         }
-        let iterations = solver.solution.iterations;
+        let iterations = run.iterations;
         let step = x[..n].to_vec();
         let elastic_slack = match kind {
             QpKind::Plain => 0.0,

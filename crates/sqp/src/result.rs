@@ -81,6 +81,9 @@ pub struct IterationRecord {
     /// The step's QP had the Lagrangian Hessian itself, not the convexified one (solved on
     /// the predicted active set with the inertia of a minimizer; log flag `x`).
     pub lagrangian_hessian: bool,
+    /// A Clarabel solve of that step was started on the second thread while the predicted
+    /// active set was tried, and its answer used (`qp_speculation`; log flag `c`).
+    pub speculative_qp: bool,
 }
 
 /// Wall-clock time split in seconds.

@@ -210,6 +210,7 @@ impl<'a> Run<'a> {
         };
         let mut qp = QpSubproblem::new(st, &entries, settings, opt.qp_active_set_prediction);
         qp.set_inertia_correction(opt.inertia_correction);
+        qp.set_speculative(opt.qp_speculation);
         let layout = &qp.hessian_layout;
         // the user's Hessian pattern is part of the QP layout only in exact mode
         let hessian_position = if bfgs.is_none() {
@@ -812,6 +813,7 @@ impl<'a> Run<'a> {
                 recent.pop_front();
             }
             let mut qp_iterations = 0u32;
+            let speculations_before = self.qp.speculations_used();
             // the step: solve (plain, then elastic if needed) and line search
             let base_hessian = self.qp.hessian_values.clone();
             let mut shift = 0.0f64;
@@ -821,6 +823,9 @@ impl<'a> Run<'a> {
             let mut exact_allowed = true;
             let penalty_before = penalty;
             let accepted = loop {
+                if !elastic {
+                    self.qp.speculate();
+                }
                 let exact_tried = exact_allowed
                     && !elastic
                     && shift == 0.0
@@ -910,6 +915,9 @@ impl<'a> Run<'a> {
                         rho = (rho * 10.0).min(self.opt.elastic_penalty_max);
                     }
                 };
+                if sol.predicted {
+                    self.qp.cancel_speculation();
+                }
                 if !elastic {
                     qp_iterations += sol.iterations;
                 }
@@ -1133,6 +1141,7 @@ impl<'a> Run<'a> {
                 elastic: sol.elastic_slack > 0.0 || matches!(step.kind, QpKind::Elastic(_)),
                 predicted_active_set: sol.predicted,
                 lagrangian_hessian: sol.lagrangian_hessian,
+                speculative_qp: self.qp.speculations_used() > speculations_before,
                 ..IterationRecord::default()
             };
             iteration += 1;

@@ -26,6 +26,9 @@ pub(crate) struct Layout {
     /// (steps - 1 with `path_at_substeps`, else 0).
     pub substeps: usize,
     block_start: Vec<usize>,
+    /// [`Self::interval_inputs`] of every interval (built once: the derivative passes ask
+    /// for them per interval and iteration).
+    inputs: Vec<Vec<Option<usize>>>,
 }
 
 impl Layout {
@@ -52,6 +55,7 @@ impl Layout {
             nboundary,
             substeps,
             block_start: Vec::with_capacity(intervals + 2),
+            inputs: Vec::with_capacity(intervals),
         };
         let mut start = 0;
         for k in 0..=intervals {
@@ -59,6 +63,7 @@ impl Layout {
             start += nx + layout.control_len(k) + layout.chained_len();
         }
         layout.block_start.push(start);
+        layout.inputs = (0..intervals).map(|k| layout.inputs_of(k)).collect();
         layout
     }
 
@@ -131,7 +136,11 @@ impl Layout {
     /// Variable indices of interval k's differentiated inputs (s_k, its controls, p_k, T), in
     /// the order of the interval's sensitivity columns. `None` marks an input that is not a
     /// variable (a fixed final time).
-    pub fn interval_inputs(&self, k: usize) -> Vec<Option<usize>> {
+    pub fn interval_inputs(&self, k: usize) -> &[Option<usize>] {
+        &self.inputs[k]
+    }
+
+    fn inputs_of(&self, k: usize) -> Vec<Option<usize>> {
         let mut v: Vec<Option<usize>> = self.state(k).map(Some).collect();
         v.extend(self.control(k).map(Some));
         if self.controls == ControlParameterization::PiecewiseLinear {

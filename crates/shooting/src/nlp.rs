@@ -252,7 +252,7 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
         for (k, h) in hessians.iter().enumerate() {
             let inputs = l.interval_inputs(k);
             self.scatter_hessian(
-                &inputs,
+                inputs,
                 |a, b| h.get(self.interval_column(a), self.interval_column(b)),
                 values,
             );
@@ -284,7 +284,7 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 Ok(weighted_hessian(&self.substep_function(k), &z, &w))
             })?;
             for (k, h) in substep_hessians.iter().enumerate() {
-                self.scatter_hessian(&l.interval_inputs(k), |a, b| h.get(a, b), values);
+                self.scatter_hessian(l.interval_inputs(k), |a, b| h.get(a, b), values);
             }
         }
         let mut w = vec![sigma];

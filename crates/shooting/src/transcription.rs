@@ -560,8 +560,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// Every group of variables whose Hessian block is dense: intervals, path nodes, endpoint.
     pub(crate) fn hessian_sources(&self) -> Vec<Vec<Option<usize>>> {
         let l = &self.layout;
-        let mut sources: Vec<Vec<Option<usize>>> =
-            (0..l.intervals).map(|k| l.interval_inputs(k)).collect();
+        let mut sources: Vec<Vec<Option<usize>>> = (0..l.intervals)
+            .map(|k| l.interval_inputs(k).to_vec())
+            .collect();
         if l.npath > 0 {
             sources.extend((0..l.path_nodes()).map(|k| self.path_inputs(k)));
         }

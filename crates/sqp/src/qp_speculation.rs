@@ -149,6 +149,10 @@ impl QpSpeculation {
         b: &[f64],
     ) -> (DefaultSolver<f64>, Option<ClarabelRun>) {
         let wanted = self.solves(p, a, q, b);
+        if !wanted {
+            // its answer would be dropped: no need to wait for the whole solve
+            self.cancel();
+        }
         let (solver, run) = loop {
             match self.receiver.try_recv() {
                 Ok(v) => break v,

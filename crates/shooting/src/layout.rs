@@ -55,7 +55,7 @@ impl Layout {
             nboundary,
             substeps,
             block_start: Vec::with_capacity(intervals + 2),
-            inputs: Vec::with_capacity(intervals),
+            inputs: Vec::new(),
         };
         let mut start = 0;
         for k in 0..=intervals {

@@ -401,10 +401,8 @@ impl QpSubproblem {
                 self.speculation = Some(s);
                 return;
             }
-            Some(s) => {
-                s.cancel();
-                s.finish(p, a, q, b).0
-            }
+            // of other values: cancelled by `finish`
+            Some(s) => s.finish(p, a, q, b).0,
             None => match self.solvers[0][0].take() {
                 Some(solver) => solver,
                 None => return,
@@ -433,7 +431,7 @@ impl QpSubproblem {
 
     /// The level-0 plain solver back from a speculative solve, with its answer if that was
     /// a solve of the current values.
-    fn speculated_run(&mut self) -> Option<ClarabelRun> {
+    fn speculated_run(&mut self) -> Option<Result<ClarabelRun, String>> {
         let spec = self.speculation.take()?;
         let (solver, run) = spec.finish(
             &self.hessian_values,
@@ -686,7 +684,7 @@ impl QpSubproblem {
                             settings.tol_feas = settings.tol_feas.max(t);
                         }
                         match DefaultSolver::new(&p, q, &a.csc(), b, &cones, settings) {
-                            Ok(s) => qp_speculation::solve(slot.insert(s)),
+                            Ok(s) => Ok(qp_speculation::solve(slot.insert(s))),
                             Err(e) => {
                                 return QpOutcome::Failed(format!("Clarabel set-up failed: {e}"))
                             }
@@ -695,9 +693,10 @@ impl QpSubproblem {
                 }
             }
         };
-        if let Some(e) = run.update_error {
-            return QpOutcome::Failed(e);
-        }
+        let run = match run {
+            Ok(run) => run,
+            Err(e) => return QpOutcome::Failed(e),
+        };
         if kind == QpKind::Plain {
             self.interior_point_used[0] = true;
         }

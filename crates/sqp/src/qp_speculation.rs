@@ -27,20 +27,18 @@ impl PlainQpData {
     }
 }
 
-/// What one Clarabel solve returned: status, primal x, dual z, slacks s, iterations, or the
-/// data update's error.
-#[derive(Debug, Clone)]
+/// What one Clarabel solve returned: status, primal x, dual z, slacks s, iterations.
+#[derive(Debug)]
 pub(crate) struct ClarabelRun {
     pub status: SolverStatus,
     pub x: Vec<f64>,
     pub z: Vec<f64>,
     pub s: Vec<f64>,
     pub iterations: u32,
-    pub update_error: Option<String>,
 }
 
-/// Updates `solver` to the values `p, a, q, b` and solves. (Vectors, not slices: Clarabel's
-/// update methods take sized data.)
+/// Updates `solver` to the values `p, a, q, b` and solves; `Err` names a failed data
+/// update. (Vectors, not slices: Clarabel's update methods take sized data.)
 #[allow(clippy::ptr_arg)]
 pub(crate) fn update_and_solve(
     solver: &mut DefaultSolver<f64>,
@@ -48,23 +46,14 @@ pub(crate) fn update_and_solve(
     a: &Vec<f64>,
     q: &Vec<f64>,
     b: &Vec<f64>,
-) -> ClarabelRun {
-    let updated = solver
+) -> Result<ClarabelRun, String> {
+    solver
         .update_P(p)
         .and_then(|_| solver.update_A(a))
         .and_then(|_| solver.update_q(q))
-        .and_then(|_| solver.update_b(b));
-    if let Err(e) = updated {
-        return ClarabelRun {
-            status: SolverStatus::Unsolved,
-            x: Vec::new(),
-            z: Vec::new(),
-            s: Vec::new(),
-            iterations: 0,
-            update_error: Some(format!("Clarabel data update failed: {e}")),
-        };
-    }
-    solve(solver)
+        .and_then(|_| solver.update_b(b))
+        .map_err(|e| format!("Clarabel data update failed: {e}"))?;
+    Ok(solve(solver))
 }
 
 /// Solves with the data `solver` holds.
@@ -77,16 +66,18 @@ pub(crate) fn solve(solver: &mut DefaultSolver<f64>) -> ClarabelRun {
         z: s.z.clone(),
         s: s.s.clone(),
         iterations: s.iterations,
-        update_error: None,
     }
 }
+
+/// A job's answer: `None` when it was cancelled before it started.
+type JobAnswer = Option<Result<ClarabelRun, String>>;
 
 /// A Clarabel solve of the plain QP in flight on rayon's pool. The solver object travels
 /// with it and comes back through [`Self::finish`].
 pub(crate) struct QpSpeculation {
     data: PlainQpData,
     cancel: Arc<AtomicBool>,
-    receiver: Receiver<(DefaultSolver<f64>, ClarabelRun)>,
+    receiver: Receiver<(DefaultSolver<f64>, JobAnswer)>,
 }
 
 impl QpSpeculation {
@@ -96,30 +87,21 @@ impl QpSpeculation {
         let (sender, receiver) = channel();
         let (flag, job_data) = (Arc::clone(&cancel), data.clone());
         rayon::spawn(move || {
-            let stop = Arc::clone(&flag);
-            solver.set_termination_callback(move |_| stop.load(Ordering::Relaxed));
-            let run = if flag.load(Ordering::Relaxed) {
-                None
-            } else {
-                Some(update_and_solve(
+            let answer = (!flag.load(Ordering::Relaxed)).then(|| {
+                let stop = Arc::clone(&flag);
+                solver.set_termination_callback(move |_| stop.load(Ordering::Relaxed));
+                let answer = update_and_solve(
                     &mut solver,
                     &job_data.p,
                     &job_data.a,
                     &job_data.q,
                     &job_data.b,
-                ))
-            };
-            solver.unset_termination_callback();
-            let run = run.unwrap_or_else(|| ClarabelRun {
-                status: SolverStatus::CallbackTerminated,
-                x: Vec::new(),
-                z: Vec::new(),
-                s: Vec::new(),
-                iterations: 0,
-                update_error: None,
+                );
+                solver.unset_termination_callback();
+                answer
             });
             // the receiver is gone when the QP subproblem was dropped meanwhile
-            let _ = sender.send((solver, run));
+            let _ = sender.send((solver, answer));
         });
         QpSpeculation {
             data,
@@ -139,21 +121,22 @@ impl QpSpeculation {
     }
 
     /// Waits for the solve (running rayon's pending work meanwhile, so that a pool whose
-    /// every thread waits still makes progress); the solver back, and the answer if the
-    /// solve was of `p, a, q, b` and ran to its end.
+    /// every thread waits still makes progress); the solver back, and the answer (a
+    /// solution or a failed data update) if the solve was of `p, a, q, b` and ran to its
+    /// end.
     pub fn finish(
         self,
         p: &[f64],
         a: &[f64],
         q: &[f64],
         b: &[f64],
-    ) -> (DefaultSolver<f64>, Option<ClarabelRun>) {
+    ) -> (DefaultSolver<f64>, JobAnswer) {
         let wanted = self.solves(p, a, q, b);
         if !wanted {
             // its answer would be dropped: no need to wait for the whole solve
             self.cancel();
         }
-        let (solver, run) = loop {
+        let (solver, answer) = loop {
             match self.receiver.try_recv() {
                 Ok(v) => break v,
                 Err(TryRecvError::Empty) => {
@@ -170,7 +153,8 @@ impl QpSpeculation {
                 }
             }
         };
-        let usable = wanted && run.status != SolverStatus::CallbackTerminated;
-        (solver, usable.then_some(run))
+        let ran_to_end =
+            !matches!(&answer, Some(Ok(run)) if run.status == SolverStatus::CallbackTerminated);
+        (solver, answer.filter(|_| wanted && ran_to_end))
     }
 }

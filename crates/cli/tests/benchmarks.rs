@@ -44,6 +44,26 @@ fn solve(name: &str, extra: &[&str]) -> (i32, Value) {
     (o.status.code().unwrap(), result)
 }
 
+/// Solves a copy of `name` changed by `edit` (written to a scratch directory named after
+/// `name` and `variant`); it must converge (exit code 0). Returns the result JSON.
+fn solve_edited(name: &str, variant: &str, edit: impl FnOnce(&mut Value)) -> Value {
+    let dir = scratch(&format!("{name}-{variant}"));
+    let mut file: Value =
+        serde_json::from_str(&std::fs::read_to_string(problem(name)).unwrap()).unwrap();
+    edit(&mut file);
+    let input = dir.join(format!("{name}-{variant}.json"));
+    std::fs::write(&input, serde_json::to_string(&file).unwrap()).unwrap();
+    let out = dir.join("result.json");
+    let o = ascent(&[
+        "solve",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap()
+}
+
 fn number(r: &Value, key: &str) -> f64 {
     r[key]
         .as_f64()
@@ -137,6 +157,34 @@ fn bryson_denham_reaches_four() {
     assert_eq!(code, 0);
     let j = number(&r, "objective");
     assert!((j - 4.0).abs() < 2e-3, "J = {j}, published 4");
+}
+
+#[test]
+fn bryson_denham_seeded_rounds_solve_the_first_qp_without_clarabel() {
+    // The file's seeded_qp_rounds (30) revises the first QP's seeded working set one change
+    // per round; with 1 (the seed as it is) the QP goes to Clarabel. The two solvers of the
+    // same QP must agree, and the state constraint x <= 1/9 must hold at the nodes.
+    let (code, revised) = solve("bryson-denham", &[]);
+    assert_eq!(code, 0);
+    let clarabel = solve_edited("bryson-denham", "seed-as-it-is", |file| {
+        file["solver"]["seeded_qp_rounds"] = Value::from(1);
+    });
+    let first_qp = |r: &Value| number(&r["history"][1], "qp_iterations");
+    assert_eq!(first_qp(&revised), 0.0, "solved on the revised seed");
+    assert!(first_qp(&clarabel) > 0.0, "solved by Clarabel");
+    let (a, b) = (
+        number(&revised, "objective"),
+        number(&clarabel, "objective"),
+    );
+    assert!(
+        (a - b).abs() < 1e-10 * b,
+        "J = {a} on the revised seed, {b} by Clarabel"
+    );
+    assert!((a - 4.0).abs() < 2e-3, "J = {a}, published 4");
+    for node in revised["nodes"]["states"].as_array().unwrap() {
+        let x = node[0].as_f64().unwrap();
+        assert!(x <= 1.0 / 9.0 + 1e-12, "x = {x} above 1/9");
+    }
 }
 
 #[test]
@@ -248,21 +296,9 @@ fn goddard_speculative_qp_solves_change_no_number() {
     // serial ones bit for bit (JSON numbers printed in full), only the flag differs.
     let (code, on) = solve("goddard", &[]);
     assert_eq!(code, 0);
-    let dir = scratch("goddard-serial-qp");
-    let mut file: Value =
-        serde_json::from_str(&std::fs::read_to_string(problem("goddard")).unwrap()).unwrap();
-    file["solver"]["qp_speculation"] = Value::Bool(false);
-    let input = dir.join("goddard-serial-qp.json");
-    std::fs::write(&input, serde_json::to_string(&file).unwrap()).unwrap();
-    let out = dir.join("result.json");
-    let o = ascent(&[
-        "solve",
-        input.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(0));
-    let off: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let off = solve_edited("goddard", "serial-qp", |file| {
+        file["solver"]["qp_speculation"] = Value::Bool(false);
+    });
     let used = |r: &Value| {
         r["history"]
             .as_array()

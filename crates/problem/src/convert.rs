@@ -938,6 +938,7 @@ fn solver_options(s: &SolverSpec) -> Result<SqpOptions, InputError> {
         qp_active_set_prediction: s.qp_active_set_prediction,
         exact_hessian_on_prediction: s.exact_hessian_on_prediction,
         qp_speculation: s.qp_speculation,
+        seeded_qp_rounds: s.seeded_qp_rounds,
         initial_multipliers: match s.initial_multipliers {
             InitialMultipliersSpec::IdentityQp => InitialMultipliers::IdentityQp,
             InitialMultipliersSpec::LeastSquares => InitialMultipliers::LeastSquares,

@@ -415,6 +415,10 @@ pub struct SolverSpec {
     pub qp_speculation: bool,
     /// Multiplier estimates of the first exact Hessian (default identity-qp, docs/sqp.md).
     pub initial_multipliers: InitialMultipliersSpec,
+    /// With least-squares initial multipliers, working-set rounds of the first QP on the rows
+    /// active at the guess: 1 (default) the seed as it is, more one change per round
+    /// (docs/sqp.md).
+    pub seeded_qp_rounds: usize,
     /// Reach of the Lagrangian Hessian's step (default limited, docs/sqp.md).
     pub inertia_correction: InertiaCorrectionSpec,
     /// 0 silent, 1 one log line per iteration, 2 details (default 1).
@@ -438,6 +442,7 @@ impl Default for SolverSpec {
             exact_hessian_on_prediction: true,
             qp_speculation: true,
             initial_multipliers: InitialMultipliersSpec::IdentityQp,
+            seeded_qp_rounds: 1,
             inertia_correction: InertiaCorrectionSpec::Limited,
             verbosity: 1,
             dense_samples_per_interval: 10,

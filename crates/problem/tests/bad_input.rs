@@ -161,6 +161,18 @@ fn wrong_types() {
     );
     expect(
         "\"objective\": {",
+        "\"solver\": {\"initial_multipliers\": \"least-squares\", \"seeded_qp_rounds\": 0}, \"objective\": {",
+        "solver (options.seeded_qp_rounds)",
+        &["= 0", "1 (the seed as it is) to 100"],
+    );
+    expect(
+        "\"objective\": {",
+        "\"solver\": {\"seeded_qp_rounds\": 30}, \"objective\": {",
+        "solver (options.seeded_qp_rounds)",
+        &["least-squares"],
+    );
+    expect(
+        "\"objective\": {",
         "\"solver\": {\"inertia_correction\": \"ipopt\"}, \"objective\": {",
         "solver.inertia_correction",
         &["unknown variant `ipopt`", "limited", "full"],

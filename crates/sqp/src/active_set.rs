@@ -109,6 +109,15 @@ fn skipped_after(failures: usize) -> usize {
 }
 
 /// One solve on a working set.
+/// How a round revises a working set that is not a KKT point of the whole QP.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Revision {
+    /// Every row of negative multiplier out, every violated row in ([`ActiveSetKkt::revision`]).
+    Block,
+    /// One change ([`ActiveSetKkt::single_revision`]).
+    Single,
+}
+
 enum Round {
     /// A KKT point of the whole QP.
     Solved(PredictedSolution),
@@ -163,6 +172,8 @@ pub(crate) struct ActiveSetKkt {
     /// The working set is a [`Self::seed`], not a previous QP's active set: its solve gets
     /// [`SEEDED_ROUNDS`] rounds.
     seeded: bool,
+    /// Rounds for a seeded working set (1: the seed as it is; more: one change per round).
+    seeded_rounds: usize,
     /// The last [`Self::try_solve`] found no solution and one of its revision sequences ran
     /// through all its rounds: the prediction is far from the QP's active set, and the next
     /// [`Self::solve`] of the same QP (before [`Self::new_linearization`]) leaves it to
@@ -304,6 +315,7 @@ impl ActiveSetKkt {
             working: None,
             replaced: None,
             seeded: false,
+            seeded_rounds: SEEDED_ROUNDS,
             try_drifted: false,
             failures: 0,
             skip: 0,
@@ -403,10 +415,18 @@ impl ActiveSetKkt {
         }
         self.replaced = None;
         let working = self.working.take()?;
-        let rounds = if std::mem::take(&mut self.seeded) {
-            SEEDED_ROUNDS
+        let (rounds, revision) = if std::mem::take(&mut self.seeded) {
+            let single = self.seeded_rounds > 1;
+            (
+                self.seeded_rounds,
+                if single {
+                    Revision::Single
+                } else {
+                    Revision::Block
+                },
+            )
         } else {
-            WORKING_SET_ROUNDS
+            (WORKING_SET_ROUNDS, Revision::Block)
         };
         let Revised {
             solution: result,
@@ -414,6 +434,7 @@ impl ActiveSetKkt {
             ..
         } = self.revised_solve(
             Factorization::SignsForced,
+            revision,
             working,
             rounds,
             hessian,
@@ -451,6 +472,7 @@ impl ActiveSetKkt {
         let decreased = self.last_shift > 0.0 && SHIFT_DECREASE * self.last_shift < SHIFT_FIRST;
         let mut revised = self.revised_solve(
             Factorization::InertiaCounted,
+            Revision::Block,
             predicted.clone(),
             WORKING_SET_ROUNDS,
             hessian,
@@ -463,6 +485,7 @@ impl ActiveSetKkt {
             let last = std::mem::take(&mut self.last_shift);
             revised = self.revised_solve(
                 Factorization::InertiaCounted,
+                Revision::Block,
                 predicted,
                 WORKING_SET_ROUNDS,
                 hessian,
@@ -492,6 +515,15 @@ impl ActiveSetKkt {
         };
     }
 
+    /// Rounds for a working set seeded by [`Self::seed`] (default 1, the seed as it is; more
+    /// revise it one change per round, [`Self::single_revision`]: Bryson-Denham's block
+    /// revisions alternate between the nodes of its state-constrained arc for all 15 rounds,
+    /// one change per round reaches its first QP's solution in 15; docs/performance.md,
+    /// speed-up 27). At least 1.
+    pub fn set_seeded_rounds(&mut self, rounds: usize) {
+        self.seeded_rounds = rounds.max(1);
+    }
+
     /// True if a working set is predicted (a QP has been solved or the set seeded).
     pub fn has_prediction(&self) -> bool {
         self.working.is_some()
@@ -515,6 +547,7 @@ impl ActiveSetKkt {
     fn revised_solve(
         &mut self,
         mode: Factorization,
+        revision: Revision,
         mut working: Vec<bool>,
         max_rounds: usize,
         hessian: &[f64],
@@ -528,7 +561,7 @@ impl ActiveSetKkt {
         let mut single = None;
         let mut rounds = 0;
         while rounds < max_rounds {
-            let round = self.solve_on(mode, &working, a, q, b);
+            let round = self.solve_on(mode, revision, &working, a, q, b);
             // negative curvature on the working rows' null space: the same working set with
             // the Hessian shifted, while the shift stays small
             if let Round::WrongInertia = round {
@@ -616,6 +649,7 @@ impl ActiveSetKkt {
     fn solve_on(
         &mut self,
         mode: Factorization,
+        revision: Revision,
         working: &[bool],
         a: &[f64],
         q: &[f64],
@@ -634,7 +668,13 @@ impl ActiveSetKkt {
         };
         let (step, z) = solution.split_at_mut(n);
         let single_fallback = mode == Factorization::InertiaCounted;
-        match self.revision(working, step, z, a, b, single_fallback) {
+        let revised = match revision {
+            Revision::Block => self.revision(working, step, z, a, b, single_fallback),
+            Revision::Single => self
+                .single_revision(working, step, z, a, b)
+                .map(|w| (w, None)),
+        };
+        match revised {
             Some((w, one)) => Round::Revise(w, one),
             None => {
                 for (zr, &fixed) in z.iter_mut().zip(&self.fixed_upper).skip(self.equalities) {
@@ -757,6 +797,64 @@ impl ActiveSetKkt {
         }
     }
 
+    /// As [`Self::revision`] with one change: `None` at a KKT point of the whole QP; otherwise
+    /// the working set without its row of the most negative multiplier (relative to the
+    /// largest) if it has one, else with the most violated row outside it (relative to
+    /// `1 + |b_r|`, in place of its partner). Removing first: on Bryson-Denham's seed it takes
+    /// 15 rounds, adding first 39.
+    fn single_revision(
+        &self,
+        working: &[bool],
+        step: &[f64],
+        z: &[f64],
+        a: &[f64],
+        b: &[f64],
+    ) -> Option<Vec<bool>> {
+        let ad = self.row_products(a, step);
+        let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
+        let free = |r: usize| !self.fixed_upper[r] && !self.fixed_lower[r];
+        let most = |rows: &mut dyn Iterator<Item = (usize, f64)>| {
+            rows.fold(None, |m: Option<(usize, f64)>, e| match m {
+                Some(best) if best.1 >= e.1 => Some(best),
+                _ => Some(e),
+            })
+        };
+        let negative = most(
+            &mut (self.equalities..self.rows)
+                .filter(|&r| free(r) && working[r] && z[r] < -PREDICTION_TOLERANCE * zmax)
+                .map(|r| (r, -z[r])),
+        );
+        let mut revised = working.to_vec();
+        if let Some((r, _)) = negative {
+            revised[r] = false;
+            return Some(revised);
+        }
+        let violated = most(
+            &mut (self.equalities..self.rows)
+                .filter(|&r| {
+                    free(r)
+                        && !working[r]
+                        && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs())
+                })
+                .map(|r| (r, (ad[r] - b[r]) / (1.0 + b[r].abs()))),
+        );
+        let (r, _) = violated?;
+        revised[r] = true;
+        if let Some(o) = self.partner[r] {
+            revised[o] = false;
+        }
+        Some(revised)
+    }
+
+    /// `A d`, row by row.
+    fn row_products(&self, a: &[f64], step: &[f64]) -> Vec<f64> {
+        let mut ad = vec![0.0; self.rows];
+        for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
+            ad[r] += v * step[j];
+        }
+        ad
+    }
+
     /// `None` if every row outside the working set holds (A d <= b) and every inequality
     /// multiplier in it is nonnegative, to the tolerance; otherwise the revised working set:
     /// without the rows of negative multipliers, with the violated rows (in place of their
@@ -771,10 +869,7 @@ impl ActiveSetKkt {
         b: &[f64],
         single_fallback: bool,
     ) -> Option<(Vec<bool>, Option<Vec<bool>>)> {
-        let mut ad = vec![0.0; self.rows];
-        for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
-            ad[r] += v * step[j];
-        }
+        let ad = self.row_products(a, step);
         let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
         let mut revised = working.to_vec();
         let mut changed = false;
@@ -936,12 +1031,7 @@ mod tests {
         for (k, &pos) in h_pos.iter().enumerate() {
             p[pos] = if k < n { 2.0 } else { -1.0 };
         }
-        let a_entries: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
-        let (a, a_pos) = CscLayout::from_entries(n, n, &a_entries);
-        let mut a_values = vec![0.0; a.nnz()];
-        for &pos in &a_pos {
-            a_values[pos] = 1.0;
-        }
+        let (a, a_values) = identity_rows(n);
         let q = vec![-1.0; n];
         let obstacle: Vec<f64> = (0..n)
             .map(|i| 3.0 + 40.0 * (i as f64 / (n - 1) as f64 - 0.5).powi(2))
@@ -968,6 +1058,107 @@ mod tests {
             .iter()
             .zip(&obstacle)
             .any(|(d, o)| (d - o).abs() < 1e-12));
+    }
+
+    /// The rows `d_i <= b_i`: an n x n identity pattern and its values.
+    fn identity_rows(n: usize) -> (CscLayout, Vec<f64>) {
+        let a_entries: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        let (a, a_pos) = CscLayout::from_entries(n, n, &a_entries);
+        let mut a_values = vec![0.0; a.nnz()];
+        for &pos in &a_pos {
+            a_values[pos] = 1.0;
+        }
+        (a, a_values)
+    }
+
+    /// A QP `min 1/2 d'Pd + q'd, A d <= b` with its solver and the dense Hessian (row-major).
+    struct DenseCheckedQp {
+        kkt: ActiveSetKkt,
+        p: Vec<f64>,
+        a: Vec<f64>,
+        q: Vec<f64>,
+        b: Vec<f64>,
+        dense: Vec<f64>,
+    }
+
+    /// min 1/2 |D d|^2 + q'd, d_i <= 1 with D the second difference (zero ends): the
+    /// pentadiagonal Hessian of a state constraint of order two, as Bryson-Denham's arc.
+    fn second_difference_obstacle(n: usize) -> DenseCheckedQp {
+        let second_difference = |i: usize, j: usize| -> f64 {
+            // (D'D)_ij with D_kk = -2, D_k,k+-1 = 1
+            (0..n)
+                .map(|k| {
+                    let dk = |m: usize| match k.abs_diff(m) {
+                        0 => -2.0,
+                        1 => 1.0,
+                        _ => 0.0,
+                    };
+                    dk(i) * dk(j)
+                })
+                .sum()
+        };
+        let h_entries: Vec<(usize, usize)> = (0..n)
+            .flat_map(|j| (j.saturating_sub(2)..=j).map(move |i| (i, j)))
+            .collect();
+        let (hessian, h_pos) = CscLayout::from_entries(n, n, &h_entries);
+        let mut p = vec![0.0; hessian.nnz()];
+        for (&(i, j), &pos) in h_entries.iter().zip(&h_pos) {
+            p[pos] = second_difference(i, j);
+        }
+        let (a, a_values) = identity_rows(n);
+        let q = vec![-0.02; n];
+        let b = vec![1.0; n];
+        let dense: Vec<f64> = (0..n * n)
+            .map(|k| second_difference(k / n, k % n))
+            .collect();
+        DenseCheckedQp {
+            kkt: ActiveSetKkt::new(&hessian, &a, 0, &[], &[]),
+            p,
+            a: a_values,
+            q,
+            b,
+            dense,
+        }
+    }
+
+    #[test]
+    fn one_change_per_round_reaches_a_second_order_state_constraint_solution() {
+        let n = 30;
+        let DenseCheckedQp {
+            mut kkt,
+            p,
+            a,
+            q,
+            b,
+            dense,
+        } = second_difference_obstacle(n);
+        // the unconstrained minimizer rises far above the bound (d_15 = 0.02 * 15^4 / 24 ~ 42)
+        kkt.set_seeded_rounds(60);
+        kkt.seed(&b);
+        let s = kkt
+            .solve(&p, &a, &q, &b)
+            .expect("solved within 60 one-change rounds");
+        // the KKT conditions of the strictly convex QP, its unique minimizer: H d + q + z = 0,
+        // z >= 0, d <= 1, z_i (1 - d_i) = 0
+        for i in 0..n {
+            let hd: f64 = (0..n).map(|j| dense[i * n + j] * s.step[j]).sum();
+            assert!(
+                (hd + q[i] + s.z[i]).abs() < 1e-10,
+                "stationarity {i}: {}",
+                hd + q[i] + s.z[i]
+            );
+            assert!(
+                s.z[i] >= 0.0 && s.step[i] <= 1.0 + 1e-12,
+                "{i}: z {} d {}",
+                s.z[i],
+                s.step[i]
+            );
+            assert!(
+                (s.z[i] * (1.0 - s.step[i])).abs() < 1e-10,
+                "complementarity {i}"
+            );
+        }
+        assert!(s.z.iter().filter(|&&z| z > 0.0).count() >= 2);
     }
 
     #[test]

@@ -37,7 +37,10 @@ mod static_ldl;
 pub use convexification::{
     BlockEigenClipping, Convexification, ConvexificationInput, ConvexificationReport,
 };
-pub use options::{Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions};
+pub use options::{
+    Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions,
+    MAX_SEEDED_QP_ROUNDS,
+};
 pub use problem::{EvalError, InputError, Nlp, NlpStructure, INFINITE_BOUND};
 pub use result::{EvaluationCounts, IterationRecord, KktErrors, SqpResult, SqpStatus, SqpTimings};
 pub use solver::Sqp;

@@ -57,6 +57,10 @@ pub enum InertiaCorrection {
     Full,
 }
 
+/// Upper limit of [`SqpOptions::seeded_qp_rounds`]: each round is a KKT factorization, and
+/// a Clarabel solve of the first QP costs about 30 of them on Bryson-Denham.
+pub const MAX_SEEDED_QP_ROUNDS: usize = 100;
+
 /// Options of the SQP solver. All tolerances are dimensionless unless stated; the
 /// constraint tolerance is in the units of the constraints.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,6 +140,12 @@ pub struct SqpOptions {
     /// Multiplier estimates of the first exact Hessian (default
     /// [`InitialMultipliers::IdentityQp`]).
     pub initial_multipliers: InitialMultipliers,
+    /// With [`InitialMultipliers::LeastSquares`], the working-set rounds of the first QP on
+    /// the rows active at the starting point before Clarabel takes over: 1 (default) tries
+    /// that seed as it is, more revise it by one change per round (the row of the most
+    /// negative multiplier out, else the most violated row in); 1 to
+    /// [`MAX_SEEDED_QP_ROUNDS`].
+    pub seeded_qp_rounds: usize,
     /// Reach of the Lagrangian Hessian's step (default [`InertiaCorrection::Limited`]).
     /// [`InertiaCorrection::Full`] needs `exact_hessian_on_prediction`.
     pub inertia_correction: InertiaCorrection,
@@ -171,6 +181,7 @@ impl Default for SqpOptions {
             qp_active_set_prediction: true,
             exact_hessian_on_prediction: true,
             qp_speculation: true,
+            seeded_qp_rounds: 1,
             initial_multipliers: InitialMultipliers::IdentityQp,
             inertia_correction: InertiaCorrection::Limited,
         }
@@ -249,6 +260,24 @@ impl SqpOptions {
             return Err(InputError::new(
                 "options.qp_max_iterations",
                 "= 0; allow at least one Clarabel iteration (default 200)",
+            ));
+        }
+        if !(1..=MAX_SEEDED_QP_ROUNDS).contains(&self.seeded_qp_rounds) {
+            return Err(InputError::new(
+                "options.seeded_qp_rounds",
+                format!(
+                    "= {}; give 1 (the seed as it is) to {MAX_SEEDED_QP_ROUNDS} working-set rounds",
+                    self.seeded_qp_rounds
+                ),
+            ));
+        }
+        if self.seeded_qp_rounds != 1
+            && self.initial_multipliers != InitialMultipliers::LeastSquares
+        {
+            return Err(InputError::new(
+                "options.seeded_qp_rounds",
+                "applies to the working set seeded with least-squares initial multipliers: set \
+                 initial_multipliers to least-squares, or leave seeded_qp_rounds at 1",
             ));
         }
         if self.initial_multipliers == InitialMultipliers::LeastSquares

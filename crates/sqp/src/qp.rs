@@ -371,6 +371,14 @@ impl QpSubproblem {
         }
     }
 
+    /// Working-set rounds for the first QP on the seeded working set
+    /// ([`ActiveSetKkt::set_seeded_rounds`]; default 1).
+    pub fn set_seeded_rounds(&mut self, rounds: usize) {
+        if let Some(kkt) = self.active_set.as_mut() {
+            kkt.set_seeded_rounds(rounds);
+        }
+    }
+
     /// Whether [`Self::speculate`] starts Clarabel early (default off).
     pub fn set_speculative(&mut self, on: bool) {
         self.speculative = on;

@@ -211,6 +211,7 @@ impl<'a> Run<'a> {
         let mut qp = QpSubproblem::new(st, &entries, settings, opt.qp_active_set_prediction);
         qp.set_inertia_correction(opt.inertia_correction);
         qp.set_speculative(opt.qp_speculation);
+        qp.set_seeded_rounds(opt.seeded_qp_rounds);
         let layout = &qp.hessian_layout;
         // the user's Hessian pattern is part of the QP layout only in exact mode
         let hessian_position = if bfgs.is_none() {

@@ -108,7 +108,6 @@ fn skipped_after(failures: usize) -> usize {
     failures.saturating_sub(3).min(3)
 }
 
-/// One solve on a working set.
 /// How a round revises a working set that is not a KKT point of the whole QP.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Revision {
@@ -118,6 +117,16 @@ enum Revision {
     Single,
 }
 
+/// What a revision may do to one inequality row ([`ActiveSetKkt::row_changes`]), with the
+/// size that ranks it: leave the working set (its multiplier is negative; size `-z_r`), or
+/// enter it in place of its partner (it is violated; size `(a_r d - b_r) / (1 + |b_r|)`).
+#[derive(Clone, Copy)]
+enum RowChange {
+    Leaves(f64),
+    Enters(f64),
+}
+
+/// One solve on a working set.
 enum Round {
     /// A KKT point of the whole QP.
     Solved(PredictedSolution),
@@ -170,9 +179,10 @@ pub(crate) struct ActiveSetKkt {
     /// The prediction an accepted [`Self::try_solve`] replaced, until the next solve.
     replaced: Option<Vec<bool>>,
     /// The working set is a [`Self::seed`], not a previous QP's active set: its solve gets
-    /// [`SEEDED_ROUNDS`] rounds.
+    /// `seeded_rounds` rounds.
     seeded: bool,
-    /// Rounds for a seeded working set (1: the seed as it is; more: one change per round).
+    /// Rounds for a seeded working set ([`SEEDED_ROUNDS`], the seed as it is, unless
+    /// [`Self::set_seeded_rounds`] gives more: then one change per round).
     seeded_rounds: usize,
     /// The last [`Self::try_solve`] found no solution and one of its revision sequences ran
     /// through all its rounds: the prediction is far from the QP's active set, and the next
@@ -415,18 +425,10 @@ impl ActiveSetKkt {
         }
         self.replaced = None;
         let working = self.working.take()?;
-        let (rounds, revision) = if std::mem::take(&mut self.seeded) {
-            let single = self.seeded_rounds > 1;
-            (
-                self.seeded_rounds,
-                if single {
-                    Revision::Single
-                } else {
-                    Revision::Block
-                },
-            )
-        } else {
-            (WORKING_SET_ROUNDS, Revision::Block)
+        let (rounds, revision) = match std::mem::take(&mut self.seeded) {
+            true if self.seeded_rounds > 1 => (self.seeded_rounds, Revision::Single),
+            true => (self.seeded_rounds, Revision::Block),
+            false => (WORKING_SET_ROUNDS, Revision::Block),
         };
         let Revised {
             solution: result,
@@ -668,11 +670,10 @@ impl ActiveSetKkt {
         };
         let (step, z) = solution.split_at_mut(n);
         let single_fallback = mode == Factorization::InertiaCounted;
+        let changes = self.row_changes(working, step, z, a, b);
         let revised = match revision {
-            Revision::Block => self.revision(working, step, z, a, b, single_fallback),
-            Revision::Single => self
-                .single_revision(working, step, z, a, b)
-                .map(|w| (w, None)),
+            Revision::Block => self.revision(working, &changes, single_fallback),
+            Revision::Single => self.single_revision(working, &changes).map(|w| (w, None)),
         };
         match revised {
             Some((w, one)) => Round::Revise(w, one),
@@ -797,108 +798,101 @@ impl ActiveSetKkt {
         }
     }
 
-    /// As [`Self::revision`] with one change: `None` at a KKT point of the whole QP; otherwise
-    /// the working set without its row of the most negative multiplier (relative to the
-    /// largest) if it has one, else with the most violated row outside it (relative to
-    /// `1 + |b_r|`, in place of its partner). Removing first: on Bryson-Denham's seed it takes
-    /// 15 rounds, adding first 39.
+    /// As [`Self::revision`] with one of the `changes` ([`Self::row_changes`]): `None` at a
+    /// KKT point of the whole QP (no changes); otherwise the working set without its row of
+    /// the most negative multiplier if it has one, else with the most violated row outside
+    /// it (relative to `1 + |b_r|`, in place of its partner). Removing first: on
+    /// Bryson-Denham's seed it takes 15 rounds, adding first 39.
     fn single_revision(
+        &self,
+        working: &[bool],
+        changes: &[(usize, RowChange)],
+    ) -> Option<Vec<bool>> {
+        let leaving = largest(changes.iter().filter_map(|&(r, c)| match c {
+            RowChange::Leaves(size) => Some((r, size)),
+            RowChange::Enters(_) => None,
+        }));
+        let entering = largest(changes.iter().filter_map(|&(r, c)| match c {
+            RowChange::Enters(size) => Some((r, size)),
+            RowChange::Leaves(_) => None,
+        }));
+        let mut revised = working.to_vec();
+        match (leaving, entering) {
+            (Some(r), _) => revised[r] = false,
+            (None, Some(r)) => {
+                revised[r] = true;
+                if let Some(o) = self.partner[r] {
+                    revised[o] = false;
+                }
+            }
+            (None, None) => return None,
+        }
+        Some(revised)
+    }
+
+    /// The inequality rows a revision of `working` may change after the step `step` with
+    /// multipliers `z`, in row order: rows in it whose multiplier is below
+    /// `-PREDICTION_TOLERANCE` times the largest, rows outside it violated by more than
+    /// `PREDICTION_TOLERANCE (1 + |b_r|)`; fixed variables' rows never change. Empty at a
+    /// KKT point of the whole QP.
+    fn row_changes(
         &self,
         working: &[bool],
         step: &[f64],
         z: &[f64],
         a: &[f64],
         b: &[f64],
-    ) -> Option<Vec<bool>> {
-        let ad = self.row_products(a, step);
-        let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
-        let free = |r: usize| !self.fixed_upper[r] && !self.fixed_lower[r];
-        let most = |rows: &mut dyn Iterator<Item = (usize, f64)>| {
-            rows.fold(None, |m: Option<(usize, f64)>, e| match m {
-                Some(best) if best.1 >= e.1 => Some(best),
-                _ => Some(e),
-            })
-        };
-        let negative = most(
-            &mut (self.equalities..self.rows)
-                .filter(|&r| free(r) && working[r] && z[r] < -PREDICTION_TOLERANCE * zmax)
-                .map(|r| (r, -z[r])),
-        );
-        let mut revised = working.to_vec();
-        if let Some((r, _)) = negative {
-            revised[r] = false;
-            return Some(revised);
-        }
-        let violated = most(
-            &mut (self.equalities..self.rows)
-                .filter(|&r| {
-                    free(r)
-                        && !working[r]
-                        && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs())
-                })
-                .map(|r| (r, (ad[r] - b[r]) / (1.0 + b[r].abs()))),
-        );
-        let (r, _) = violated?;
-        revised[r] = true;
-        if let Some(o) = self.partner[r] {
-            revised[o] = false;
-        }
-        Some(revised)
-    }
-
-    /// `A d`, row by row.
-    fn row_products(&self, a: &[f64], step: &[f64]) -> Vec<f64> {
+    ) -> Vec<(usize, RowChange)> {
         let mut ad = vec![0.0; self.rows];
         for ((&r, &j), &v) in self.a_row.iter().zip(&self.a_column).zip(a) {
             ad[r] += v * step[j];
         }
-        ad
+        let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
+        (self.equalities..self.rows)
+            .filter(|&r| !self.fixed_upper[r] && !self.fixed_lower[r])
+            .filter_map(|r| {
+                if working[r] && z[r] < -PREDICTION_TOLERANCE * zmax {
+                    Some((r, RowChange::Leaves(-z[r])))
+                } else if !working[r] && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs()) {
+                    Some((r, RowChange::Enters((ad[r] - b[r]) / (1.0 + b[r].abs()))))
+                } else {
+                    None
+                }
+            })
+            .collect()
     }
 
-    /// `None` if every row outside the working set holds (A d <= b) and every inequality
-    /// multiplier in it is nonnegative, to the tolerance; otherwise the revised working set:
+    /// From `working`'s [`Self::row_changes`]: `None` if there are none (every row outside
+    /// the working set holds, A d <= b, and every inequality multiplier in it is
+    /// nonnegative, to the tolerance); otherwise the revised working set:
     /// without the rows of negative multipliers, with the violated rows (in place of their
     /// partners); and, if `single_fallback` and several rows are violated, the same set with
     /// only the most violated of them (relative to `1 + |b_r|`) added.
     fn revision(
         &self,
         working: &[bool],
-        step: &[f64],
-        z: &[f64],
-        a: &[f64],
-        b: &[f64],
+        changes: &[(usize, RowChange)],
         single_fallback: bool,
     ) -> Option<(Vec<bool>, Option<Vec<bool>>)> {
-        let ad = self.row_products(a, step);
-        let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
-        let mut revised = working.to_vec();
-        let mut changed = false;
-        let mut added: Vec<(usize, f64)> = Vec::new();
-        for r in self.equalities..self.rows {
-            if self.fixed_upper[r] || self.fixed_lower[r] {
-                continue;
-            }
-            if working[r] && z[r] < -PREDICTION_TOLERANCE * zmax {
-                revised[r] = false;
-                changed = true;
-            } else if !working[r] && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs()) {
-                revised[r] = true;
-                if let Some(o) = self.partner[r] {
-                    revised[o] = false;
-                }
-                changed = true;
-                added.push((r, (ad[r] - b[r]) / (1.0 + b[r].abs())));
-            }
-        }
-        if !changed {
+        if changes.is_empty() {
             return None;
         }
+        let mut revised = working.to_vec();
+        let mut added: Vec<(usize, f64)> = Vec::new();
+        for &(r, change) in changes {
+            match change {
+                RowChange::Leaves(_) => revised[r] = false,
+                RowChange::Enters(size) => {
+                    revised[r] = true;
+                    if let Some(o) = self.partner[r] {
+                        revised[o] = false;
+                    }
+                    added.push((r, size));
+                }
+            }
+        }
         let single = (single_fallback && added.len() > 1).then(|| {
-            let (worst, _) =
-                added
-                    .iter()
-                    .copied()
-                    .fold((0, f64::NEG_INFINITY), |m, e| if e.1 > m.1 { e } else { m });
+            let worst = largest(added.iter().copied()).unwrap_or(0);
             // the other added rows out again, their partners as they were
             let mut one = revised.clone();
             for &(r, _) in &added {
@@ -913,6 +907,15 @@ impl ActiveSetKkt {
         });
         Some((revised, single))
     }
+}
+
+/// The row of the largest size, the first of equal ones; `None` for no rows.
+fn largest(rows: impl Iterator<Item = (usize, f64)>) -> Option<usize> {
+    rows.fold(None, |best: Option<(usize, f64)>, e| match best {
+        Some(m) if m.1 >= e.1 => Some(m),
+        _ => Some(e),
+    })
+    .map(|(r, _)| r)
 }
 
 /// residual -= K x for a symmetric K stored as its upper triangle.

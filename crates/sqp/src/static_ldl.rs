@@ -378,6 +378,76 @@ mod tests {
         }
     }
 
+    /// `K x - rhs` for the symmetric matrix whose upper triangle is `layout, values`.
+    fn residual(layout: &CscLayout, values: &[f64], x: &[f64], rhs: &[f64]) -> f64 {
+        let mut residual = rhs.to_vec();
+        for c in 0..layout.cols {
+            let entries = layout.colptr[c]..layout.colptr[c + 1];
+            for (&r, &v) in layout.rowval[entries.clone()].iter().zip(&values[entries]) {
+                residual[r] -= v * x[c];
+                if r != c {
+                    residual[c] -= v * x[r];
+                }
+            }
+        }
+        residual.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+    }
+
+    /// Clarabel's QDLDL (vendor/clarabel, patched to replay its elimination program on
+    /// refactorization): after new values and a refactorization, its solve satisfies the
+    /// new system, and its factors are still StaticLdl's bit for bit.
+    #[test]
+    fn clarabel_qdldl_refactor_solves_the_updated_system() {
+        let (layout, first) = kkt(40, 25, 0.5, 3);
+        let (_, second) = kkt(40, 25, 0.5, 4);
+        let n = layout.cols;
+        let signs: Vec<i8> = (0..n).map(|i| if i < 40 { 1 } else { -1 }).collect();
+        let settings = QDLDLSettings {
+            Dsigns: Some(signs.clone()),
+            ..QDLDLSettings::default()
+        };
+        let mut clarabel = qdldl(&layout, &first, settings);
+        let all: Vec<usize> = (0..second.len()).collect();
+        clarabel.update_values(&all, &second);
+        clarabel.refactor().expect("factorizable");
+        let rhs: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).cos()).collect();
+        let mut x = rhs.clone();
+        clarabel.solve(&mut x);
+        let worst = residual(&layout, &second, &x, &rhs);
+        assert!(worst < 1e-12, "residual {worst}");
+        let mut ldl = StaticLdl::new(&layout, clarabel.perm.clone());
+        ldl.factor(&second, Some(&signs)).expect("right signs");
+        for (a, b) in ldl.pivots().iter().zip(&clarabel.D) {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+    }
+
+    /// QDLDL's dynamic regularization survives the patch: a pivot of the wrong sign (here
+    /// the zero Schur complement of `[1 1; 1 1]` with signs (+, -)) becomes
+    /// `regularize_delta * sign` (1e-7 by default) and is counted, at the first
+    /// factorization and at a refactorization.
+    #[test]
+    fn clarabel_qdldl_regularizes_a_wrong_sign_pivot() {
+        let (layout, _) = CscLayout::from_entries(2, 2, &[(0, 0), (0, 1), (1, 1)]);
+        let settings = QDLDLSettings {
+            Dsigns: Some(vec![1, -1]),
+            perm: Some(vec![0, 1]),
+            ..QDLDLSettings::default()
+        };
+        let mut clarabel = qdldl(&layout, &[1.0, 1.0, 1.0], settings);
+        assert_eq!(clarabel.regularize_count(), 1);
+        assert_eq!(clarabel.D, vec![1.0, -1e-7]);
+        clarabel.update_values(&[2], &[3.0]);
+        clarabel.refactor().expect("factorizable");
+        // 3 - 1 = 2 has the wrong sign too
+        assert_eq!(clarabel.regularize_count(), 1);
+        assert_eq!(clarabel.D, vec![1.0, -1e-7]);
+        clarabel.update_values(&[2], &[-1.0]);
+        clarabel.refactor().expect("factorizable");
+        assert_eq!(clarabel.regularize_count(), 0);
+        assert_eq!(clarabel.D, vec![1.0, -2.0]);
+    }
+
     #[test]
     fn solution_satisfies_the_system() {
         let (layout, values) = kkt(30, 12, 0.5, 7);
@@ -388,17 +458,7 @@ mod tests {
         let rhs: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
         let mut x = rhs.clone();
         ldl.solve(&mut x);
-        let mut residual = rhs.clone();
-        for c in 0..n {
-            let entries = layout.colptr[c]..layout.colptr[c + 1];
-            for (&r, &v) in layout.rowval[entries.clone()].iter().zip(&values[entries]) {
-                residual[r] -= v * x[c];
-                if r != c {
-                    residual[c] -= v * x[r];
-                }
-            }
-        }
-        let worst = residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let worst = residual(&layout, &values, &x, &rhs);
         assert!(worst < 1e-12, "residual {worst}");
     }
 

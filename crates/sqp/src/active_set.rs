@@ -290,6 +290,9 @@ impl ActiveSetKkt {
             colptr.push(rowval.len());
         }
         let nnz = rowval.len();
+        // (`subtract_kkt_product` indexes by these rows unchecked; the layout is never
+        // changed after this)
+        assert!(rowval.iter().all(|&r| r < dim) && colptr.len() == dim + 1);
         let layout = CscLayout {
             rows: dim,
             cols: dim,
@@ -777,7 +780,8 @@ impl ActiveSetKkt {
         let mut step = 0;
         loop {
             residual.copy_from_slice(rhs);
-            symmetric_multiply_subtract(&self.layout, &self.values, &x, &mut residual);
+            // SAFETY: the layout `new` built, with the values of its entries
+            unsafe { subtract_kkt_product(&self.layout, &self.values, &x, &mut residual) };
             let norm = residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if !norm.is_finite() {
                 return None;
@@ -918,14 +922,38 @@ fn largest(rows: impl Iterator<Item = (usize, f64)>) -> Option<usize> {
     .map(|(r, _)| r)
 }
 
-/// residual -= K x for a symmetric K stored as its upper triangle.
-fn symmetric_multiply_subtract(k: &CscLayout, values: &[f64], x: &[f64], residual: &mut [f64]) {
-    for (c, range) in k.colptr.windows(2).enumerate() {
-        let (start, end) = (range[0], range[1]);
-        for (&r, &v) in k.rowval[start..end].iter().zip(&values[start..end]) {
-            residual[r] -= v * x[c];
+/// `residual -= K x` for the symmetric K stored as its upper triangle in `layout` with
+/// `values`, in the order of a column sweep.
+///
+/// # Safety
+/// `layout` has `cols + 1` nondecreasing column pointers ending at `rowval.len()` and every
+/// row index below `cols`, as the KKT layout [`ActiveSetKkt::new`] builds (it asserts the
+/// row indices) and never changes.
+unsafe fn subtract_kkt_product(
+    layout: &CscLayout,
+    values: &[f64],
+    x: &[f64],
+    residual: &mut [f64],
+) {
+    let n = layout.cols;
+    assert!(
+        layout.colptr.len() == n + 1
+            && x.len() == n
+            && residual.len() == n
+            && values.len() == layout.rowval.len()
+    );
+    for c in 0..n {
+        let (start, end) = (
+            *layout.colptr.get_unchecked(c),
+            *layout.colptr.get_unchecked(c + 1),
+        );
+        let xc = *x.get_unchecked(c);
+        for e in start..end {
+            let r = *layout.rowval.get_unchecked(e);
+            let v = *values.get_unchecked(e);
+            *residual.get_unchecked_mut(r) -= v * xc;
             if r != c {
-                residual[c] -= v * x[r];
+                *residual.get_unchecked_mut(c) -= v * *x.get_unchecked(r);
             }
         }
     }

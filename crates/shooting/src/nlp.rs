@@ -249,13 +249,15 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             .enumerate()
             .map(|(k, t)| t.weighted_hessian(&self.interval_weights(k, multipliers, sigma)))
             .collect();
-        for (k, h) in hessians.iter().enumerate() {
-            let inputs = l.interval_inputs(k);
-            self.scatter_hessian(
-                inputs,
-                |a, b| h.get(self.interval_column(a), self.interval_column(b)),
-                values,
-            );
+        // (the pairs scatter_hessian would visit, with their positions looked up once)
+        for (entries, h) in self.interval_hessian_entries.iter().zip(&hessians) {
+            for e in entries {
+                let v = h.get(self.interval_column(e.a), self.interval_column(e.b));
+                if v == 0.0 {
+                    continue;
+                }
+                values[e.position] += v * self.variable_scale[e.va] * self.variable_scale[e.vb];
+            }
         }
         for k in 0..l.path_nodes() {
             if l.npath == 0 {

@@ -49,6 +49,9 @@ pub struct Transcription<'a, M: OcpModel> {
     jacobian_pattern: Vec<(usize, usize)>,
     hessian_pattern: Vec<(usize, usize)>,
     pub(crate) hessian_index: HashMap<(usize, usize), usize>,
+    /// For each interval, the entries of its Hessian block in the NLP Hessian, in the
+    /// order the Lagrangian Hessian adds them (built once with the pattern).
+    pub(crate) interval_hessian_entries: Vec<Vec<HessianEntry>>,
     pub(crate) cache: Cache,
     /// Whether the Mayer term or a boundary constraint depends on x(0).
     endpoint_uses_initial_state: bool,
@@ -289,6 +292,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             jacobian_pattern: Vec::new(),
             hessian_pattern: Vec::new(),
             hessian_index: HashMap::new(),
+            interval_hessian_entries: Vec::new(),
             cache: Cache::default(),
             second_order_with_jacobians: false,
             hessian_expected: true,
@@ -585,6 +589,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 }
             }
         }
+        self.interval_hessian_entries = (0..self.layout.intervals)
+            .map(|k| interval_hessian_entries(self.layout.interval_inputs(k), &index))
+            .collect();
         self.hessian_pattern = pattern;
         self.hessian_index = index;
     }
@@ -989,4 +996,40 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         self.ensure_values(x)?;
         Ok(self.physical_objective())
     }
+}
+
+/// One entry of an interval's Hessian block in the NLP Hessian: interval inputs `a <= b`
+/// (positions in [`Layout::interval_inputs`]), their NLP variables `va, vb` and the entry's
+/// position in the Hessian pattern.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct HessianEntry {
+    pub a: usize,
+    pub b: usize,
+    pub va: usize,
+    pub vb: usize,
+    pub position: usize,
+}
+
+/// The entries of the Hessian block of an interval with `inputs`, for every pair `a <= b` of
+/// inputs that are variables, in row-major upper-triangle order.
+fn interval_hessian_entries(
+    inputs: &[Option<usize>],
+    index: &HashMap<(usize, usize), usize>,
+) -> Vec<HessianEntry> {
+    let mut entries = Vec::new();
+    for (a, va) in inputs.iter().enumerate() {
+        let Some(va) = *va else { continue };
+        for (b, vb) in inputs.iter().enumerate().skip(a) {
+            let Some(vb) = *vb else { continue };
+            let position = index[&(va.min(vb), va.max(vb))];
+            entries.push(HessianEntry {
+                a,
+                b,
+                va,
+                vb,
+                position,
+            });
+        }
+    }
+    entries
 }

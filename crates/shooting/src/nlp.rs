@@ -11,27 +11,24 @@ use ascent_sqp::{EvalError, Nlp};
 
 use crate::model::OcpModel;
 use crate::point_function::{values_and_jacobian, weighted_hessian, PointFunction};
-use crate::transcription::{Endpoint, PathAtNode, Transcription};
+use crate::transcription::{hessian_entries, Endpoint, HessianEntry, PathAtNode, Transcription};
 
 impl<M: OcpModel> Transcription<'_, M> {
-    fn scatter_hessian(
+    /// Adds the dense block `dense(a, b)` of a group of inputs to the NLP Hessian `values`
+    /// at the group's `entries` ([`hessian_entries`]), times the two variables' scales;
+    /// zero entries are skipped.
+    fn add_hessian_block(
         &self,
-        inputs: &[Option<usize>],
+        entries: &[HessianEntry],
         dense: impl Fn(usize, usize) -> f64,
         values: &mut [f64],
     ) {
-        for (a, va) in inputs.iter().enumerate() {
-            let Some(va) = *va else { continue };
-            for (b, vb) in inputs.iter().enumerate().skip(a) {
-                let Some(vb) = *vb else { continue };
-                let h = dense(a, b);
-                if h == 0.0 {
-                    continue;
-                }
-                let key = (va.min(vb), va.max(vb));
-                let idx = self.hessian_index[&key];
-                values[idx] += h * self.variable_scale[va] * self.variable_scale[vb];
+        for e in entries {
+            let h = dense(e.a, e.b);
+            if h == 0.0 {
+                continue;
             }
+            values[e.position] += h * self.variable_scale[e.va] * self.variable_scale[e.vb];
         }
     }
 }
@@ -249,15 +246,12 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             .enumerate()
             .map(|(k, t)| t.weighted_hessian(&self.interval_weights(k, multipliers, sigma)))
             .collect();
-        // (the pairs scatter_hessian would visit, with their positions looked up once)
         for (entries, h) in self.interval_hessian_entries.iter().zip(&hessians) {
-            for e in entries {
-                let v = h.get(self.interval_column(e.a), self.interval_column(e.b));
-                if v == 0.0 {
-                    continue;
-                }
-                values[e.position] += v * self.variable_scale[e.va] * self.variable_scale[e.vb];
-            }
+            self.add_hessian_block(
+                entries,
+                |a, b| h.get(self.interval_column(a), self.interval_column(b)),
+                values,
+            );
         }
         for k in 0..l.path_nodes() {
             if l.npath == 0 {
@@ -272,7 +266,8 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 .map(|r| multipliers[r] / self.constraint_scale[r])
                 .collect();
             let h = weighted_hessian(&f, &self.path_point(nodes, k), &w);
-            self.scatter_hessian(&self.path_inputs(k), |a, b| h.get(a, b), values);
+            let entries = hessian_entries(&self.path_inputs(k), &self.hessian_index);
+            self.add_hessian_block(&entries, |a, b| h.get(a, b), values);
         }
         if l.substeps > 0 {
             // per interval, the Hessian of the multiplier-weighted sub-step path constraints
@@ -285,8 +280,8 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 let z = self.substep_point(nodes, k);
                 Ok(weighted_hessian(&self.substep_function(k), &z, &w))
             })?;
-            for (k, h) in substep_hessians.iter().enumerate() {
-                self.scatter_hessian(l.interval_inputs(k), |a, b| h.get(a, b), values);
+            for (entries, h) in self.interval_hessian_entries.iter().zip(&substep_hessians) {
+                self.add_hessian_block(entries, |a, b| h.get(a, b), values);
             }
         }
         let mut w = vec![sigma];
@@ -295,7 +290,8 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
                 .map(|r| multipliers[r] / self.constraint_scale[r]),
         );
         let h = weighted_hessian(&Endpoint(self.model), &self.endpoint_point(nodes), &w);
-        self.scatter_hessian(&self.endpoint_inputs(), |a, b| h.get(a, b), values);
+        let entries = hessian_entries(&self.endpoint_inputs(), &self.hessian_index);
+        self.add_hessian_block(&entries, |a, b| h.get(a, b), values);
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(EvalError::new(format!("Hessian entry {i} is not finite")));
         }

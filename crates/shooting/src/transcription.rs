@@ -590,7 +590,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             }
         }
         self.interval_hessian_entries = (0..self.layout.intervals)
-            .map(|k| interval_hessian_entries(self.layout.interval_inputs(k), &index))
+            .map(|k| hessian_entries(self.layout.interval_inputs(k), &index))
             .collect();
         self.hessian_pattern = pattern;
         self.hessian_index = index;
@@ -998,9 +998,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     }
 }
 
-/// One entry of an interval's Hessian block in the NLP Hessian: interval inputs `a <= b`
-/// (positions in [`Layout::interval_inputs`]), their NLP variables `va, vb` and the entry's
-/// position in the Hessian pattern.
+/// One entry of a group's Hessian block (an interval's, a path node's, the endpoint's) in
+/// the NLP Hessian: the group's inputs `a <= b` (positions in its input list, e.g.
+/// [`Layout::interval_inputs`]), their NLP variables `va, vb` and the entry's position in
+/// the Hessian pattern.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct HessianEntry {
     pub a: usize,
@@ -1010,9 +1011,10 @@ pub(crate) struct HessianEntry {
     pub position: usize,
 }
 
-/// The entries of the Hessian block of an interval with `inputs`, for every pair `a <= b` of
-/// inputs that are variables, in row-major upper-triangle order.
-fn interval_hessian_entries(
+/// The entries of the Hessian block of a group with `inputs`, for every pair `a <= b` of
+/// inputs that are variables, in row-major upper-triangle order (`index`: the Hessian
+/// pattern's positions, which hold every such pair).
+pub(crate) fn hessian_entries(
     inputs: &[Option<usize>],
     index: &HashMap<(usize, usize), usize>,
 ) -> Vec<HessianEntry> {

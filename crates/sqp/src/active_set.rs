@@ -529,6 +529,12 @@ impl ActiveSetKkt {
         self.seeded_rounds = rounds.max(1);
     }
 
+    /// True if every row is an equality (an equality row or a fixed variable's row): the
+    /// working set is then the whole QP, and one factorization solves it.
+    pub fn equality_constrained(&self) -> bool {
+        (self.equalities..self.rows).all(|r| self.fixed_upper[r] || self.fixed_lower[r])
+    }
+
     /// True if a working set is predicted (a QP has been solved or the set seeded).
     pub fn has_prediction(&self) -> bool {
         self.working.is_some()

@@ -31,7 +31,8 @@ pub enum Globalization {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InitialMultipliers {
     /// The multipliers of the QP with an identity Hessian at the starting point (a
-    /// projected-gradient step), solved by Clarabel.
+    /// projected-gradient step), solved by Clarabel, or by one KKT factorization when the
+    /// QP has no inequality rows.
     IdentityQp,
     /// The least-squares estimate on the equality rows (IPOPT's initial multipliers:
     /// `z` minimizing `|grad f + A_E' z|`, one KKT factorization), with the inequality

@@ -562,6 +562,15 @@ impl QpSubproblem {
         }
     }
 
+    /// True if the QP has no inequality rows (only equality rows and fixed variables), so
+    /// the active-set solver's working set is the whole QP
+    /// ([`ActiveSetKkt::equality_constrained`]); false without the active-set solver.
+    pub fn equality_constrained(&self) -> bool {
+        self.active_set
+            .as_ref()
+            .is_some_and(ActiveSetKkt::equality_constrained)
+    }
+
     /// How far the shifts of [`Self::try_on_prediction`] go.
     pub fn set_inertia_correction(&mut self, correction: InertiaCorrection) {
         if let Some(kkt) = self.active_set.as_mut() {

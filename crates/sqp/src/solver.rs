@@ -484,6 +484,11 @@ impl<'a> Run<'a> {
                 return;
             }
         }
+        if self.qp.equality_constrained() {
+            // no inequality rows: one factorization of the whole QP solves it exactly,
+            // where Clarabel's interior-point method takes several iterations
+            self.qp.seed_prediction();
+        }
         if let QpOutcome::Solved(s) = self.solve_qp(QpKind::Plain) {
             lambda.copy_from_slice(&s.multipliers);
             nu.copy_from_slice(&s.bound_multipliers);

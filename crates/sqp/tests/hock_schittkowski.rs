@@ -14,20 +14,26 @@ use common::DenseAdNlp;
 /// Relative tolerance on f* and x* (absolute below magnitude 1).
 const TOLERANCE: f64 = 1e-6;
 
-fn solve(p: &HsProblem, options: &SqpOptions) -> SqpResult {
-    let mut nlp = DenseAdNlp::new(p.n, p.c_lower.len(), p.functions);
+/// Problem `p` as an NLP and its solver with `options`.
+fn nlp_and_solver(p: &HsProblem, options: SqpOptions) -> (DenseAdNlp, Sqp) {
+    let nlp = DenseAdNlp::new(p.n, p.c_lower.len(), p.functions);
     let structure = nlp.structure(
         p.x_lower.clone(),
         p.x_upper.clone(),
         p.c_lower.clone(),
         p.c_upper.clone(),
     );
+    let sqp = Sqp::new(structure, options).expect("valid problem");
+    (nlp, sqp)
+}
+
+fn solve(p: &HsProblem, options: &SqpOptions) -> SqpResult {
     let log_this = std::env::var("HS_LOG").is_ok_and(|v| v == p.name);
     let options = SqpOptions {
         verbosity: if log_this { 2 } else { 0 },
         ..options.clone()
     };
-    let mut sqp = Sqp::new(structure, options).expect("valid problem");
+    let (mut nlp, mut sqp) = nlp_and_solver(p, options);
     if log_this {
         sqp.solve_with_log(&mut nlp, &p.x0, &mut std::io::stdout())
             .expect("valid start")
@@ -348,4 +354,66 @@ fn least_squares_initial_multipliers_need_the_active_set_solver() {
     .unwrap_err();
     assert_eq!(e.field, "options.initial_multipliers");
     assert!(e.message.contains("qp_active_set_prediction"), "{e}");
+}
+
+/// The first QP of a solve with the identity-QP initial multipliers (the default), as the
+/// verbosity-2 log reports it.
+fn first_qp_line(p: &HsProblem) -> (SqpResult, String) {
+    let options = SqpOptions {
+        verbosity: 2,
+        ..SqpOptions::default()
+    };
+    let (mut nlp, mut sqp) = nlp_and_solver(p, options);
+    let mut log = Vec::new();
+    let r = sqp
+        .solve_with_log(&mut nlp, &p.x0, &mut log)
+        .expect("valid start");
+    let log = String::from_utf8(log).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.trim_start().starts_with("QP "))
+        .unwrap_or_default()
+        .to_string();
+    (r, line)
+}
+
+/// With only equality constraints and no finite bounds, the identity-Hessian QP of the
+/// initial multipliers is one KKT system: it is solved by one factorization, not by
+/// Clarabel's iterations, and every such problem still reaches its published optimum. A
+/// problem with inequality rows (HS71) still sends that QP to Clarabel.
+#[test]
+fn equality_constrained_initial_multipliers_take_one_factorization() {
+    let problems = hock_schittkowski_problems();
+    let equality_only: Vec<&HsProblem> = problems
+        .iter()
+        .filter(|p| {
+            !p.c_lower.is_empty()
+                && p.c_lower == p.c_upper
+                && p.x_lower.iter().all(|v| v.is_infinite())
+                && p.x_upper.iter().all(|v| v.is_infinite())
+        })
+        .collect();
+    assert!(equality_only.len() >= 8, "{}", equality_only.len());
+    for p in equality_only {
+        let (r, line) = first_qp_line(p);
+        assert!(
+            line.contains("solved on the predicted active set in 0 iterations"),
+            "{}: {line}",
+            p.name
+        );
+        assert!(
+            f_error(p, r.objective) <= TOLERANCE,
+            "{}: {} against {}",
+            p.name,
+            r.objective,
+            p.f_star
+        );
+    }
+    let hs71 = problems.iter().find(|p| p.name == "HS71").unwrap();
+    let (r, line) = first_qp_line(hs71);
+    assert!(
+        line.contains("QP Plain: solved in ") && !line.contains("predicted"),
+        "{line}"
+    );
+    assert!(f_error(hs71, r.objective) <= TOLERANCE);
 }

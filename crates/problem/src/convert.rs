@@ -613,25 +613,29 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             ));
         }
     }
+    let dynamics_outputs = |compiler: &mut Compiler| -> Result<Vec<u32>, InputError> {
+        let mut outputs = Vec::new();
+        for s in names.states.iter().filter(|_| vehicle.is_none()) {
+            let path = format!("model.dynamics.{s}");
+            let Some(text) = model.dynamics.get(s) else {
+                return Err(InputError::new(
+                    "model.dynamics",
+                    format!(
+                        "no expression for state '{s}'; give its time derivative as \"{s}\": \"...\""
+                    ),
+                ));
+            };
+            let e = parse_at(&path, text)?;
+            outputs.push(
+                compiler
+                    .point(&e, names.definitions.len())
+                    .map_err(|e| compile_error(&path, e))?,
+            );
+        }
+        Ok(outputs)
+    };
     let mut compiler = Compiler::new(&names, TapeBuilder::new(&tables));
-    let mut outputs = Vec::new();
-    for s in names.states.iter().filter(|_| vehicle.is_none()) {
-        let path = format!("model.dynamics.{s}");
-        let Some(text) = model.dynamics.get(s) else {
-            return Err(InputError::new(
-                "model.dynamics",
-                format!(
-                    "no expression for state '{s}'; give its time derivative as \"{s}\": \"...\""
-                ),
-            ));
-        };
-        let e = parse_at(&path, text)?;
-        outputs.push(
-            compiler
-                .point(&e, names.definitions.len())
-                .map_err(|e| compile_error(&path, e))?,
-        );
-    }
+    let outputs = dynamics_outputs(&mut compiler)?;
     let dynamics = compiler.builder.finish(outputs);
 
     // Objective.
@@ -661,15 +665,30 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         None => c.builder.push(Op::Const(0.0)),
     };
     let mayer = c.builder.finish(vec![r]);
-    let running = match sum(running_terms) {
+    let running_integrand = sum(running_terms);
+    let integrand_path = format!("{objective_path} (integrand)");
+    let running = match &running_integrand {
         Some(e) => {
             let mut c = Compiler::new(&names, TapeBuilder::new(&tables));
             let r = c
-                .point(&e, names.definitions.len())
-                .map_err(|e| compile_error(&format!("{objective_path} (integrand)"), e))?;
+                .point(e, names.definitions.len())
+                .map_err(|e| compile_error(&integrand_path, e))?;
             Some(c.builder.finish(vec![r]))
         }
         None => None,
+    };
+    // the dynamics and the integrand in one tape, for the integrators' one call per point
+    let dynamics_and_running = match (&running_integrand, vehicle.is_none()) {
+        (Some(e), true) => {
+            let mut c = Compiler::new(&names, TapeBuilder::new(&tables));
+            let mut outputs = dynamics_outputs(&mut c)?;
+            outputs.push(
+                c.point(e, names.definitions.len())
+                    .map_err(|e| compile_error(&integrand_path, e))?,
+            );
+            Some(c.builder.finish(outputs))
+        }
+        _ => None,
     };
     let objective_scale = check_scale("objective.scale", file.objective.scale, 1.0)?;
 
@@ -784,6 +803,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         dynamics,
         vehicle,
         running,
+        dynamics_and_running,
         mayer,
         path: path_tape,
         boundary: boundary_tape,

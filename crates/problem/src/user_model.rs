@@ -2,7 +2,7 @@
 //! [`OcpModel`] on any scalar type.
 
 use ascent_ode::{RhsError, Scalar};
-use ascent_shooting::OcpModel;
+use ascent_shooting::{dynamics_then_running_cost, OcpModel};
 
 use ascent_vehicle::{state_rates, VehicleParameters};
 
@@ -35,6 +35,9 @@ pub struct UserModel {
     pub vehicle: Option<VehicleParameters>,
     /// The integrand of the minimized objective (one output), if any.
     pub running: Option<Tape>,
+    /// `dynamics` and `running` in one tape (nx + 1 outputs, their common instructions
+    /// shared), when there is a running cost and no built-in vehicle.
+    pub dynamics_and_running: Option<Tape>,
     /// The endpoint part of the minimized objective (one output).
     pub mayer: Tape,
     /// Path constraints (one output each).
@@ -85,6 +88,22 @@ impl OcpModel for UserModel {
             tape.eval([std::slice::from_ref(&t), x, u, p], &self.tables, &mut out);
         }
         out[0]
+    }
+    fn dynamics_and_running_cost<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        p: &[D],
+        out: &mut [D],
+    ) -> Result<(), RhsError> {
+        match &self.dynamics_and_running {
+            Some(tape) => {
+                tape.eval([std::slice::from_ref(&t), x, u, p], &self.tables, out);
+                Ok(())
+            }
+            None => dynamics_then_running_cost(self, t, x, u, p, out),
+        }
     }
     fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D]) -> D {
         let mut out = [D::from(0.0)];

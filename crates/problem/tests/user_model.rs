@@ -232,6 +232,42 @@ fn integral_terms_become_the_running_cost() {
     assert!((mayer - (-(3.0 * 0.5 - 2.0))).abs() < 1e-15, "{mayer}");
 }
 
+/// The one-tape dynamics and integrand (one call per integrator stage) give the dynamics'
+/// and the integrand's values and derivatives bit for bit, here on second derivatives
+/// (HyperDual64 in x and u) of a model whose two share subexpressions and a definition; a
+/// model without an integral term has no such tape.
+#[test]
+fn dynamics_and_running_cost_in_one_tape_equal_the_separate_tapes() {
+    let p = compiled(
+        r#"{"model": {"constants": {"c": 0.7},
+            "definitions": [{"name": "q", "expr": "sin(c * x) * u", "unit": "1"}],
+            "states": [{"name": "x", "unit": "1"}, {"name": "y", "unit": "1"}],
+            "controls": [{"name": "u", "unit": "1"}],
+            "dynamics": {"x": "-x^3 + q", "y": "x * y - u^2"}},
+            "initial": {"x": 1, "y": 0}, "final_time": 2,
+            "objective": {"minimize": "integral(0.5 * (x^2 + u^2) + q * y)"}}"#,
+    );
+    let m = &p.problem.model;
+    assert!(m.dynamics_and_running.is_some());
+    let x = [
+        HyperDual64::from_re(0.8).derivative1(),
+        HyperDual64::from_re(-0.4),
+    ];
+    let u = [HyperDual64::from_re(0.3).derivative2()];
+    let t = HyperDual64::from_re(0.5);
+    let mut separate = [HyperDual64::from_re(0.0); 3];
+    m.dynamics(t, &x, &u, &[], &mut separate[..2]).unwrap();
+    separate[2] = m.running_cost(t, &x, &u, &[]);
+    let mut combined = [HyperDual64::from_re(0.0); 3];
+    m.dynamics_and_running_cost(t, &x, &u, &[], &mut combined)
+        .unwrap();
+    assert_eq!(combined, separate);
+    // d^2 L / dx du of 0.5 (x^2 + u^2) + sin(c x) u y at (0.8, -0.4, 0.3): c cos(c x) y
+    let expected = 0.7 * (0.7f64 * 0.8).cos() * -0.4;
+    assert!((combined[2].eps1eps2 - expected).abs() < 1e-15);
+    assert!(one_state("u").problem.model.dynamics_and_running.is_none());
+}
+
 #[test]
 fn tables_in_expressions_interpolate_the_data() {
     let p = compiled(

@@ -26,7 +26,7 @@ mod stagewise_convexification;
 mod transcription;
 
 pub use guess::{default_parameter_guess, describe as describe_guess, InitialGuess};
-pub use model::OcpModel;
+pub use model::{dynamics_then_running_cost, OcpModel};
 pub use problem::{
     Bounds, ControlParameterization, FinalTime, OcpBounds, ProblemError, Scaling,
     TranscriptionOptions,

@@ -47,6 +47,20 @@ pub trait OcpModel: Sync {
         let _ = (x, u, p);
         t * 0.0
     }
+    /// [`dynamics`](OcpModel::dynamics) into `out[..nx]` and, with a running cost,
+    /// [`running_cost`](OcpModel::running_cost) into `out[nx]` (`out` has `nx + 1` entries
+    /// then, else `nx`): one call per point for models that share work between the two
+    /// (the default calls both).
+    fn dynamics_and_running_cost<D: Scalar>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        p: &[D],
+        out: &mut [D],
+    ) -> Result<(), RhsError> {
+        dynamics_then_running_cost(self, t, x, u, p, out)
+    }
     /// The Mayer term `phi(x(0), x(tf), tf, p)` (objective units; default 0).
     fn mayer_cost<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D]) -> D {
         let _ = (x0, xf, p);
@@ -70,4 +84,22 @@ pub trait OcpModel: Sync {
     fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D], out: &mut [D]) {
         let _ = (x0, xf, tf, p, out);
     }
+}
+
+/// [`OcpModel::dynamics_and_running_cost`] by its two calls: [`OcpModel::dynamics`] into
+/// `out[..nx]`, then (with a running cost) [`OcpModel::running_cost`] into `out[nx]`.
+pub fn dynamics_then_running_cost<M: OcpModel + ?Sized, D: Scalar>(
+    model: &M,
+    t: D,
+    x: &[D],
+    u: &[D],
+    p: &[D],
+    out: &mut [D],
+) -> Result<(), RhsError> {
+    let nx = x.len();
+    model.dynamics(t, x, u, p, &mut out[..nx])?;
+    if model.has_running_cost() {
+        out[nx] = model.running_cost(t, x, u, p);
+    }
+    Ok(())
 }

@@ -17,6 +17,7 @@
 use crate::model::OcpModel;
 use arrayvec::ArrayVec;
 use ascent_ode::{OdeSystem, RhsError, Scalar};
+use std::ops::MulAssign;
 
 /// Largest number of controls an interval supports (stack buffer size).
 pub const MAX_CONTROLS: usize = 16;
@@ -27,6 +28,8 @@ pub(crate) struct ShootingInterval<'a, M> {
     pub tau_start: f64,
     pub tau_length: f64,
     pub piecewise_linear: bool,
+    /// The final time `T` is fixed, so it carries no derivatives in any pass.
+    pub final_time_fixed: bool,
 }
 
 impl<M: OcpModel> ShootingInterval<'_, M> {
@@ -56,6 +59,11 @@ impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
         let np = self.model.parameter_dim();
         let tf = p[p.len() - 1];
         let params = &p[p.len() - 1 - np..p.len() - 1];
+        // sigma carries no derivatives: the interval's length in sigma (1) is never a
+        // differentiated input (its Jacobian column is left out of every selection), so the
+        // products with it are products with a plain number, and so are those with a fixed
+        // final time; on dual numbers that skips the product rule's zero terms
+        let sigma = sigma.re();
         // piecewise-constant controls are the parameters themselves; interpolated ones go
         // to a buffer of nu values (a zero-filled [D; MAX_CONTROLS] was 2.7 kB per call on
         // second-order dual numbers, a visible share of the derivative pass)
@@ -69,13 +77,32 @@ impl<M: OcpModel> OdeSystem for ShootingInterval<'_, M> {
             &p[..nu]
         };
         let t = tf * (sigma * self.tau_length + self.tau_start);
-        let rate = tf * self.tau_length;
-        self.model.dynamics(t, &x[..nx], u, params, &mut dx[..nx])?;
-        for d in dx[..nx].iter_mut() {
-            *d *= rate;
+        let x = &x[..nx];
+        if self.final_time_fixed {
+            self.scaled_rates(t, x, u, params, tf.re() * self.tau_length, dx)
+        } else {
+            self.scaled_rates(t, x, u, params, tf * self.tau_length, dx)
         }
-        if self.running() {
-            dx[nx] = self.model.running_cost(t, &x[..nx], u, params) * rate;
+    }
+}
+
+impl<M: OcpModel> ShootingInterval<'_, M> {
+    /// The model's state rates and running cost at `(t, x, u, params)` times `rate`
+    /// (`dt/dsigma = T dtau_k`; a plain number for a fixed final time).
+    fn scaled_rates<D: Scalar + MulAssign<R>, R: Copy>(
+        &self,
+        t: D,
+        x: &[D],
+        u: &[D],
+        params: &[D],
+        rate: R,
+        dx: &mut [D],
+    ) -> Result<(), RhsError> {
+        let outputs = x.len() + usize::from(self.running());
+        let dx = &mut dx[..outputs];
+        self.model.dynamics_and_running_cost(t, x, u, params, dx)?;
+        for d in dx.iter_mut() {
+            *d *= rate;
         }
         Ok(())
     }

@@ -710,18 +710,25 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             tau_start: self.tau[k],
             tau_length: self.tau[k + 1] - self.tau[k],
             piecewise_linear: self.options.controls == ControlParameterization::PiecewiseLinear,
+            final_time_fixed: self.layout.time(k).is_none(),
         }
     }
 
     /// Augmented initial state (x_k, 0 for the quadrature) and ODE parameters
     /// (q, [q+], p_k, tf).
     pub(crate) fn interval_point(&self, nodes: &NodeValues, k: usize) -> (Vec<f64>, Vec<f64>) {
-        let mut x0 = nodes.states[k].clone();
-        if self.model.has_running_cost() {
+        let quadrature = usize::from(self.model.has_running_cost());
+        let mut x0 = Vec::with_capacity(nodes.states[k].len() + quadrature);
+        x0.extend_from_slice(&nodes.states[k]);
+        if quadrature == 1 {
             x0.push(0.0);
         }
-        let mut p = nodes.controls[k].clone();
-        if self.options.controls == ControlParameterization::PiecewiseLinear {
+        let linear = self.options.controls == ControlParameterization::PiecewiseLinear;
+        let nu = nodes.controls[k].len();
+        let mut p =
+            Vec::with_capacity(nu * (1 + usize::from(linear)) + nodes.parameters[k].len() + 1);
+        p.extend_from_slice(&nodes.controls[k]);
+        if linear {
             p.extend_from_slice(&nodes.controls[k + 1]);
         }
         p.extend_from_slice(&nodes.parameters[k]);
@@ -949,7 +956,11 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     pub(crate) fn substep_function(&self, k: usize) -> PathAtSubsteps<'_, M> {
         let steps = self.layout.substeps + 1;
         PathAtSubsteps {
-            system: self.interval_system(k),
+            // its inputs include the final time, fixed or not
+            system: ShootingInterval {
+                final_time_fixed: false,
+                ..self.interval_system(k)
+            },
             steps: StepSequence::uniform(self.options.integrator.tableau(), steps),
         }
     }

@@ -64,6 +64,22 @@ fn transcription(
     controls: ControlParameterization,
     path_at_substeps: bool,
 ) -> Transcription<'static, Everything> {
+    transcription_with(
+        controls,
+        path_at_substeps,
+        FinalTime::Free {
+            lower: 0.1,
+            upper: 10.0,
+            guess: 1.5,
+        },
+    )
+}
+
+fn transcription_with(
+    controls: ControlParameterization,
+    path_at_substeps: bool,
+    final_time: FinalTime,
+) -> Transcription<'static, Everything> {
     let inf = f64::INFINITY;
     Transcription::new(
         &Everything,
@@ -76,11 +92,7 @@ fn transcription(
             boundary: Bounds::fixed(&[0.0]),
             parameter: Bounds::new(&[-5.0, -inf], &[5.0, inf]),
         },
-        FinalTime::Free {
-            lower: 0.1,
-            upper: 10.0,
-            guess: 1.5,
-        },
+        final_time,
         Scaling {
             state: vec![2.0, 0.5, 1.0],
             control: vec![1.0, 3.0],
@@ -107,19 +119,33 @@ fn point(n: usize) -> Vec<f64> {
 }
 
 fn check(controls: ControlParameterization, path_at_substeps: bool) {
-    let mut t = transcription(controls, path_at_substeps);
+    check_with(controls, path_at_substeps, false);
+}
+
+fn check_with(controls: ControlParameterization, path_at_substeps: bool, fixed_time: bool) {
+    let final_time = if fixed_time {
+        FinalTime::Fixed(1.5)
+    } else {
+        FinalTime::Free {
+            lower: 0.1,
+            upper: 10.0,
+            guess: 1.5,
+        }
+    };
+    let mut t = transcription_with(controls, path_at_substeps, final_time);
     let st = t.structure();
     let n = st.variables;
     let m = st.constraints();
-    // rows: 4 intervals x (3 continuity + 3 chain), path nodes (4 or 5), 3 interior sub-step
-    // points per interval (RK4, 4 steps) when asked, 1 boundary row
+    // rows: 4 intervals x (3 continuity + 2 parameter chain [+ 1 time chain]), path nodes (4
+    // or 5), 3 interior sub-step points per interval (RK4, 4 steps) when asked, 1 boundary row
+    let chain = if fixed_time { 2 } else { 3 };
     let path_nodes = if controls == ControlParameterization::PiecewiseLinear {
         5
     } else {
         4
     };
     let substep_rows = if path_at_substeps { 4 * 3 } else { 0 };
-    assert_eq!(m, 4 * 6 + path_nodes + substep_rows + 1);
+    assert_eq!(m, 4 * (3 + chain) + path_nodes + substep_rows + 1);
     let mut x = point(n);
     for (j, v) in x.iter_mut().enumerate() {
         if st.variable_lower[j] > 0.0 {
@@ -219,6 +245,20 @@ fn piecewise_constant_derivatives_match_central_differences() {
 #[test]
 fn piecewise_linear_derivatives_match_central_differences() {
     check(ControlParameterization::PiecewiseLinear, false);
+}
+
+/// A fixed final time: the interval ODE multiplies by the plain number `T dtau_k` instead of
+/// a dual number without derivatives (the sub-step path constraints, whose inputs include
+/// T, keep the dual product).
+#[test]
+fn fixed_final_time_derivatives_match_central_differences() {
+    for controls in [
+        ControlParameterization::PiecewiseConstant,
+        ControlParameterization::PiecewiseLinear,
+    ] {
+        check_with(controls, false, true);
+        check_with(controls, true, true);
+    }
 }
 
 #[test]

@@ -449,6 +449,20 @@ impl StagewiseConvexification {
         floor: f64,
         report: &mut ConvexificationReport,
     ) -> (DMatrix<f64>, DMatrix<f64>) {
+        if hbar.nrows() == self.stages[k].states.len() + 1 {
+            return self.reduced_step_one_control(k, hbar, floor, report);
+        }
+        self.reduced_step_matrices(k, hbar, floor, report)
+    }
+
+    /// [`Self::reduced_step`] on matrices, for any number of controls.
+    fn reduced_step_matrices(
+        &self,
+        k: usize,
+        hbar: DMatrix<f64>,
+        floor: f64,
+        report: &mut ConvexificationReport,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
         let ns = self.stages[k].states.len();
         let total = hbar.nrows();
         let nu = total - ns;
@@ -464,9 +478,7 @@ impl StagewiseConvexification {
             report.modified_blocks += 1;
             match self.fallback {
                 StageFallback::RegularizeStage => {
-                    let (stage, raised) = modify_eigenvalues(&hbar, floor, |l, f| l.max(f));
-                    report.regularization = report.regularization.max(raised);
-                    return (stage, DMatrix::zeros(ns, ns));
+                    return regularized_stage(&hbar, ns, floor, report);
                 }
                 StageFallback::MirrorReducedHessian => {
                     let least = floor.max(RELATIVE_FLOOR * eigenvalues.amax());
@@ -485,16 +497,76 @@ impl StagewiseConvexification {
         pk = 0.5 * (&pk + pk.transpose());
         let mut stage = hbar;
         stage.view_mut((ns, ns), (nu, nu)).copy_from(&r_used);
-        let mut top = stage.view_mut((0, 0), (ns, ns));
-        top -= &pk;
-        if k == 0 {
-            // stage 0 keeps the PSD part of the cost-to-go (initial-state directions)
-            let (psd, _) = modify_eigenvalues(&pk, 0.0, |l, f| l.max(f));
-            let mut top = stage.view_mut((0, 0), (ns, ns));
-            top += &psd;
-        }
-        (stage, pk)
+        (less_cost_to_go(k, stage, &pk), pk)
     }
+}
+
+impl StagewiseConvexification {
+    /// [`Self::reduced_step`] for a stage with one control, where `R` is the number `r`: the
+    /// same operations on numbers instead of 1 x 1 matrices, so the same results bit for bit
+    /// without the general path's eigendecomposition and matrix temporaries. (nalgebra's
+    /// eigenvalue of `[r]` is `(r / |r|) |r| = r`, its eigenvector 1; its small products add
+    /// the terms in index order, here one term each.)
+    fn reduced_step_one_control(
+        &self,
+        k: usize,
+        hbar: DMatrix<f64>,
+        floor: f64,
+        report: &mut ConvexificationReport,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let ns = self.stages[k].states.len();
+        let r = 0.5 * (hbar[(ns, ns)] + hbar[(ns, ns)]);
+        let mut eigenvalue = r;
+        if r < floor {
+            report.modified_blocks += 1;
+            match self.fallback {
+                StageFallback::RegularizeStage => {
+                    return regularized_stage(&hbar, ns, floor, report);
+                }
+                StageFallback::MirrorReducedHessian => {
+                    let least = floor.max(RELATIVE_FLOOR * r.abs());
+                    eigenvalue = r.abs().max(least);
+                    report.regularization = report.regularization.max(eigenvalue - r);
+                }
+            }
+        }
+        let r_inverse = 1.0 / eigenvalue;
+        // P_k = Q - S' R^-1 S, symmetrized
+        let mut pk = DMatrix::from_fn(ns, ns, |i, j| {
+            hbar[(i, j)] - hbar[(ns, i)] * r_inverse * hbar[(ns, j)]
+        });
+        pk = DMatrix::from_fn(ns, ns, |i, j| 0.5 * (pk[(i, j)] + pk[(j, i)]));
+        let mut stage = hbar;
+        stage[(ns, ns)] = eigenvalue;
+        (less_cost_to_go(k, stage, &pk), pk)
+    }
+}
+
+/// The fallback [`StageFallback::RegularizeStage`]: the stage matrix `hbar` with its
+/// eigenvalues raised to `floor`, and `P_k = 0` (`ns` states).
+fn regularized_stage(
+    hbar: &DMatrix<f64>,
+    ns: usize,
+    floor: f64,
+    report: &mut ConvexificationReport,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (stage, raised) = modify_eigenvalues(hbar, floor, |l, f| l.max(f));
+    report.regularization = report.regularization.max(raised);
+    (stage, DMatrix::zeros(ns, ns))
+}
+
+/// Stage k's matrix with the cost-to-go `pk` taken off its state block (stage 0 keeps the
+/// PSD part of `pk`: it acts on the initial-state directions only).
+fn less_cost_to_go(k: usize, mut stage: DMatrix<f64>, pk: &DMatrix<f64>) -> DMatrix<f64> {
+    let ns = pk.nrows();
+    let mut top = stage.view_mut((0, 0), (ns, ns));
+    top -= pk;
+    if k == 0 {
+        let (psd, _) = modify_eigenvalues(pk, 0.0, |l, f| l.max(f));
+        let mut top = stage.view_mut((0, 0), (ns, ns));
+        top += &psd;
+    }
+    stage
 }
 
 /// Replaces each eigenvalue `l` of symmetric `m` by `change(l, floor)`; returns the matrix and
@@ -692,6 +764,49 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The one-control recursion step on numbers equals the matrix step bit for bit: stage
+    /// matrix, cost-to-go and report, with R above the floor, just below it and negative,
+    /// for both fallbacks, at stage 0 (which keeps the PSD part of P_0) and later.
+    #[test]
+    fn one_control_step_equals_the_matrix_step_bit_for_bit() {
+        let mut seed = 11;
+        for fallback in [
+            StageFallback::RegularizeStage,
+            StageFallback::MirrorReducedHessian,
+        ] {
+            let strategy = StagewiseConvexification::new(
+                1e-6,
+                fallback,
+                &[false; 5],
+                vec![vec![0, 1], vec![3, 4]],
+                vec![Vec::new(), Vec::new()],
+                vec![vec![2], Vec::new()],
+                vec![vec![0, 1]],
+                Vec::new(),
+                &[(0, 0), (0, 2), (0, 3), (1, 1), (1, 2), (1, 4)],
+            );
+            for k in [0, 1] {
+                for r in [2.5, 3e-7, -0.4, 0.0] {
+                    let mut hbar = DMatrix::from_fn(3, 3, |_, _| noise(&mut seed));
+                    hbar = &hbar + hbar.transpose();
+                    hbar[(2, 2)] = r;
+                    let (mut a, mut b) = (
+                        ConvexificationReport::default(),
+                        ConvexificationReport::default(),
+                    );
+                    let one = strategy.reduced_step_one_control(k, hbar.clone(), 1e-6, &mut a);
+                    let general = strategy.reduced_step_matrices(k, hbar, 1e-6, &mut b);
+                    let bits = |m: &DMatrix<f64>| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&one.0), bits(&general.0), "{fallback:?} k {k} r {r}");
+                    assert_eq!(bits(&one.1), bits(&general.1), "{fallback:?} k {k} r {r}");
+                    assert_eq!(a.modified_blocks, b.modified_blocks);
+                    assert_eq!(a.regularization.to_bits(), b.regularization.to_bits());
+                    assert_eq!(a.modified_blocks, usize::from(r < 1e-6));
+                }
+            }
+        }
     }
 
     /// A shooting-structured equality QP: nx = 2 states and one control per node, N = 4

@@ -481,9 +481,8 @@ impl StagewiseConvexification {
                     return regularized_stage(&hbar, ns, floor, report);
                 }
                 StageFallback::MirrorReducedHessian => {
-                    let least = floor.max(RELATIVE_FLOOR * eigenvalues.amax());
-                    eigenvalues =
-                        eigenvalues.map(|l| if l >= floor { l } else { l.abs().max(least) });
+                    let largest = eigenvalues.amax();
+                    eigenvalues = eigenvalues.map(|l| mirrored(l, floor, largest));
                     report.regularization = report.regularization.max(eigenvalues.min() - r_min);
                 }
             }
@@ -524,8 +523,7 @@ impl StagewiseConvexification {
                     return regularized_stage(&hbar, ns, floor, report);
                 }
                 StageFallback::MirrorReducedHessian => {
-                    let least = floor.max(RELATIVE_FLOOR * r.abs());
-                    eigenvalue = r.abs().max(least);
+                    eigenvalue = mirrored(r, floor, r.abs());
                     report.regularization = report.regularization.max(eigenvalue - r);
                 }
             }
@@ -539,6 +537,17 @@ impl StagewiseConvexification {
         let mut stage = hbar;
         stage[(ns, ns)] = eigenvalue;
         (less_cost_to_go(k, stage, &pk), pk)
+    }
+}
+
+/// The fallback [`StageFallback::MirrorReducedHessian`] on one eigenvalue `l` of `R` (its
+/// eigenvalues' largest magnitude `largest`): `l` if at least `floor`, else `|l|` raised to
+/// `max(floor, RELATIVE_FLOOR largest)`.
+fn mirrored(l: f64, floor: f64, largest: f64) -> f64 {
+    if l >= floor {
+        l
+    } else {
+        l.abs().max(floor.max(RELATIVE_FLOOR * largest))
     }
 }
 

@@ -90,6 +90,14 @@ const PREDICTION_TOLERANCE: f64 = 1e-10;
 /// brachistochrone's 9 of 20 became 19 of 20 (docs/performance.md, speed-up 7).
 const WORKING_SET_ROUNDS: usize = 15;
 
+/// Rounds of a Lagrangian Hessian try once its Hessian is shifted by a shift from the
+/// decrease rule (below [`SHIFT_FIRST`]), before the try again from [`SHIFT_FIRST`] with
+/// [`WORKING_SET_ROUNDS`]. Measured on the benchmark and SSTO files at N = 25, 50, 100: such
+/// tries end in 2, 3 and 7 rounds when they solve (SSTO minimum time at N = 100, Goddard at
+/// N = 50), and 8 of the 9 others drift through all 15 (Goddard), so 7 keeps every solution
+/// and spares each drifting try 8 factorizations (docs/performance.md, speed-up 36).
+const DECREASED_SHIFT_ROUNDS: usize = 7;
+
 /// Rounds for a working set seeded from the rows active at the starting point
 /// ([`ActiveSetKkt::seed`]), where no QP has predicted it. Measured with least-squares
 /// initial multipliers: the brachistochrone file's seed is its first QP's active set (1
@@ -140,6 +148,31 @@ enum Round {
     WrongInertia,
 }
 
+/// How many working-set rounds a sequence may take: `unshifted`, or `shifted` once a
+/// factorization has been shifted (at most `unshifted`).
+#[derive(Clone, Copy)]
+struct Rounds {
+    unshifted: usize,
+    shifted: usize,
+}
+
+impl Rounds {
+    fn at_most(rounds: usize) -> Self {
+        Rounds {
+            unshifted: rounds,
+            shifted: rounds,
+        }
+    }
+
+    fn limit(self, shifted: bool) -> usize {
+        if shifted {
+            self.shifted.min(self.unshifted)
+        } else {
+            self.unshifted
+        }
+    }
+}
+
 /// The end of a sequence of working-set rounds.
 struct Revised {
     /// A KKT point of the whole QP, if a round found one.
@@ -148,6 +181,9 @@ struct Revised {
     working: Vec<bool>,
     /// No solution within the allowed rounds (not a stop at a failed factorization).
     exhausted: bool,
+    /// Some round's Hessian was shifted ([`Factorization::InertiaCounted`]); without a
+    /// shift the rounds depend on the working set and the QP alone, not on the shift rule.
+    shifted: bool,
 }
 
 /// The working set and the KKT factorization for one QP layout.
@@ -202,6 +238,8 @@ pub(crate) struct ActiveSetKkt {
     last_shift: f64,
     /// How the shifts of a try grow.
     shift_rule: ShiftRule,
+    /// Numeric factorizations so far (one per working-set round and per shift).
+    factorizations: usize,
 }
 
 /// How a KKT matrix is factorized and what it must show.
@@ -338,6 +376,7 @@ impl ActiveSetKkt {
                 .collect(),
             last_shift: 0.0,
             shift_rule: LIMITED_SHIFTS,
+            factorizations: 0,
         }
     }
 
@@ -441,7 +480,7 @@ impl ActiveSetKkt {
             Factorization::SignsForced,
             revision,
             working,
-            rounds,
+            Rounds::at_most(rounds),
             hessian,
             a,
             q,
@@ -473,26 +512,35 @@ impl ActiveSetKkt {
         let predicted = self.working.clone()?;
         // a try whose shifts started below SHIFT_FIRST (the decrease rule) and found nothing
         // is tried once more from SHIFT_FIRST: on Goddard those with 3.3e-5 drift through
-        // all their rounds while 1e-4 ends in 3-4 (docs/performance.md, speed-up 16)
+        // all their rounds while 1e-4 ends in 3-4 (docs/performance.md, speed-up 16); once
+        // shifted it has DECREASED_SHIFT_ROUNDS (speed-up 36)
         let decreased = self.last_shift > 0.0 && SHIFT_DECREASE * self.last_shift < SHIFT_FIRST;
         let mut revised = self.revised_solve(
             Factorization::InertiaCounted,
             Revision::Block,
             predicted.clone(),
-            WORKING_SET_ROUNDS,
+            Rounds {
+                unshifted: WORKING_SET_ROUNDS,
+                shifted: if decreased {
+                    DECREASED_SHIFT_ROUNDS
+                } else {
+                    WORKING_SET_ROUNDS
+                },
+            },
             hessian,
             a,
             q,
             b,
         );
         let mut exhausted = revised.exhausted;
-        if revised.solution.is_none() && decreased {
+        // a try that shifted no factorization would repeat itself exactly
+        if revised.solution.is_none() && decreased && revised.shifted {
             let last = std::mem::take(&mut self.last_shift);
             revised = self.revised_solve(
                 Factorization::InertiaCounted,
                 Revision::Block,
                 predicted,
-                WORKING_SET_ROUNDS,
+                Rounds::at_most(WORKING_SET_ROUNDS),
                 hessian,
                 a,
                 q,
@@ -552,7 +600,7 @@ impl ActiveSetKkt {
         }
     }
 
-    /// At most `max_rounds` working-set rounds from `working` ([`Revised`]). (The QP's four
+    /// At most `max_rounds` ([`Rounds`]) working-set rounds from `working` ([`Revised`]). (The QP's four
     /// arrays stay separate arguments, as in [`Self::solve`].)
     #[allow(clippy::too_many_arguments)]
     fn revised_solve(
@@ -560,7 +608,7 @@ impl ActiveSetKkt {
         mode: Factorization,
         revision: Revision,
         mut working: Vec<bool>,
-        max_rounds: usize,
+        max_rounds: Rounds,
         hessian: &[f64],
         a: &[f64],
         q: &[f64],
@@ -571,7 +619,7 @@ impl ActiveSetKkt {
         self.load_hessian(hessian, shift);
         let mut single = None;
         let mut rounds = 0;
-        while rounds < max_rounds {
+        while rounds < max_rounds.limit(shifts > 0) {
             let round = self.solve_on(mode, revision, &working, a, q, b);
             // negative curvature on the working rows' null space: the same working set with
             // the Hessian shifted, while the shift stays small
@@ -591,6 +639,7 @@ impl ActiveSetKkt {
                         solution: Some(s),
                         working,
                         exhausted: false,
+                        shifted: shifts > 0,
                     };
                 }
                 Round::Revise(w, one) => {
@@ -610,7 +659,8 @@ impl ActiveSetKkt {
         Revised {
             solution: None,
             working,
-            exhausted: rounds >= max_rounds,
+            exhausted: rounds >= max_rounds.limit(shifts > 0),
+            shifted: shifts > 0,
         }
     }
 
@@ -759,6 +809,7 @@ impl ActiveSetKkt {
         let Some(f) = self.factors[mode as usize].as_mut() else {
             return Pivots::Refused;
         };
+        self.factorizations += 1;
         match mode {
             Factorization::SignsForced => match f.factor(&self.regularized, Some(&self.signs)) {
                 Ok(_) => Pivots::Accepted,
@@ -1342,6 +1393,115 @@ mod tests {
         // the convexified QP's solve has no fallback: Clarabel takes such a QP
         let (mut kkt, a) = make();
         assert!(kkt.solve(&[1.0, 1.0], &a, &q, &b).is_none());
+    }
+
+    /// A try whose shifts would start from the decrease rule (the last solution's shift
+    /// 1e-4, so 3.3e-5) but that ends without shifting: P = 0 on the working set {equality}
+    /// leaves the KKT matrix singular, the factorization fails at round 1, and the same try
+    /// from [`SHIFT_FIRST`] would repeat it exactly, so there is none: one factorization.
+    #[test]
+    fn a_failed_try_without_a_shift_is_not_repeated() {
+        let (mut kkt, _, a, q, b) = example();
+        kkt.last_shift = SHIFT_FIRST;
+        kkt.predict(&[0.1, 0.0, 0.0, 0.0], &[0.0, 1.0, 1.0, 1.0]);
+        assert!(kkt.try_solve(&[0.0; 3], &a, &q, &b, |_| true).is_none());
+        assert_eq!(kkt.factorizations, 1);
+        assert_eq!(kkt.last_shift, SHIFT_FIRST);
+    }
+
+    /// The second-difference obstacle (n = 30) with P = D'D - 1.5e-4 I: D'D's smallest
+    /// eigenvalue is (4 sin^2(pi / 62))^2 = 1.05e-4, so P has one eigenvalue of -4.5e-5,
+    /// which a shift of 3.3e-5 leaves negative and 8 * 3.3e-5 = 2.67e-4 cures. From the empty
+    /// working set its block revisions take 6 rounds.
+    fn shifted_obstacle() -> DenseCheckedQp {
+        let n = 30;
+        let mut qp = second_difference_obstacle(n);
+        for i in 0..n {
+            qp.dense[i * n + i] -= 1.5e-4;
+        }
+        // the diagonal entries of the upper-triangle pattern, in the order it was built
+        let diagonal = (0..n).map(|j| (j.saturating_sub(2)..=j).count());
+        let mut k = 0;
+        for count in diagonal {
+            k += count;
+            qp.p[k - 1] -= 1.5e-4;
+        }
+        qp.kkt.predict(&vec![0.0; n], &vec![1.0; n]);
+        qp
+    }
+
+    /// KKT conditions of min 1/2 d'(P + shift I)d + q'd, d <= b for the dense P.
+    fn assert_obstacle_kkt(qp: &DenseCheckedQp, s: &PredictedSolution) {
+        let n = qp.q.len();
+        for i in 0..n {
+            let hd: f64 = (0..n).map(|j| qp.dense[i * n + j] * s.step[j]).sum();
+            let r = hd + s.shift * s.step[i] + qp.q[i] + s.z[i];
+            assert!(r.abs() < 1e-10, "stationarity {i}: {r}");
+            assert!(s.z[i] >= 0.0 && s.step[i] <= qp.b[i] + 1e-12, "{i}");
+            assert!(
+                (s.z[i] * (qp.b[i] - s.step[i])).abs() < 1e-10,
+                "complementarity {i}"
+            );
+        }
+    }
+
+    /// [`Rounds`]: the shifted limit applies once a factorization is shifted, and only then.
+    #[test]
+    fn rounds_once_shifted_are_the_shifted_limit() {
+        let capped = Rounds {
+            unshifted: 15,
+            shifted: 2,
+        };
+        let mut qp = shifted_obstacle();
+        qp.kkt.last_shift = SHIFT_FIRST;
+        let working = qp.kkt.working.clone().unwrap();
+        let (p, a, q, b) = (qp.p.clone(), qp.a.clone(), qp.q.clone(), qp.b.clone());
+        let run = |kkt: &mut ActiveSetKkt, rounds: Rounds, p: &[f64]| {
+            kkt.revised_solve(
+                Factorization::InertiaCounted,
+                Revision::Block,
+                working.clone(),
+                rounds,
+                p,
+                &a,
+                &q,
+                &b,
+            )
+        };
+        let stopped = run(&mut qp.kkt, capped, &p);
+        assert!(stopped.solution.is_none() && stopped.exhausted && stopped.shifted);
+        let solved = run(&mut qp.kkt, Rounds::at_most(15), &p);
+        let s = solved.solution.expect("6 rounds");
+        assert!(solved.shifted && (s.shift - 8.0 * SHIFT_FIRST / 3.0).abs() < 1e-18);
+        assert_obstacle_kkt(&qp, &s);
+        // the convex obstacle needs no shift: the shifted limit never applies
+        let convex = second_difference_obstacle(30);
+        let s = run(&mut qp.kkt, capped, &convex.p)
+            .solution
+            .expect("unshifted, 15 rounds");
+        assert_eq!(s.shift, 0.0);
+        assert_obstacle_kkt(&convex, &s);
+    }
+
+    /// A try whose shifts start from the decrease rule and that solves within
+    /// [`DECREASED_SHIFT_ROUNDS`] keeps its solution (the shifted obstacle: 6 rounds at
+    /// 2.67e-4 after 3.3e-5, two factorizations for the shifts).
+    #[test]
+    fn a_try_from_a_decreased_shift_solves_within_its_rounds() {
+        let mut qp = shifted_obstacle();
+        qp.kkt.last_shift = SHIFT_FIRST;
+        let (p, a, q, b) = (qp.p.clone(), qp.a.clone(), qp.q.clone(), qp.b.clone());
+        let s = qp
+            .kkt
+            .try_solve(&p, &a, &q, &b, |_| true)
+            .expect("within 7 rounds");
+        assert!(
+            (s.shift - 8.0 * SHIFT_FIRST / 3.0).abs() < 1e-18,
+            "{}",
+            s.shift
+        );
+        assert_eq!(qp.kkt.factorizations, 8);
+        assert_obstacle_kkt(&qp, &s);
     }
 
     #[test]

@@ -600,8 +600,8 @@ impl ActiveSetKkt {
         }
     }
 
-    /// At most `max_rounds` ([`Rounds`]) working-set rounds from `working` ([`Revised`]). (The QP's four
-    /// arrays stay separate arguments, as in [`Self::solve`].)
+    /// At most `max_rounds` ([`Rounds`]) working-set rounds from `working` ([`Revised`]).
+    /// (The QP's four arrays stay separate arguments, as in [`Self::solve`].)
     #[allow(clippy::too_many_arguments)]
     fn revised_solve(
         &mut self,
@@ -656,11 +656,12 @@ impl ActiveSetKkt {
                 },
             }
         }
+        let shifted = shifts > 0;
         Revised {
             solution: None,
             working,
-            exhausted: rounds >= max_rounds.limit(shifts > 0),
-            shifted: shifts > 0,
+            exhausted: rounds >= max_rounds.limit(shifted),
+            shifted,
         }
     }
 
@@ -1169,9 +1170,10 @@ mod tests {
         dense: Vec<f64>,
     }
 
-    /// min 1/2 |D d|^2 + q'd, d_i <= 1 with D the second difference (zero ends): the
-    /// pentadiagonal Hessian of a state constraint of order two, as Bryson-Denham's arc.
-    fn second_difference_obstacle(n: usize) -> DenseCheckedQp {
+    /// min 1/2 d'(D'D - lowered I)d + q'd, d_i <= 1 with D the second difference (zero
+    /// ends): the pentadiagonal Hessian of a state constraint of order two, as
+    /// Bryson-Denham's arc, its diagonal lowered by `lowered`.
+    fn second_difference_obstacle(n: usize, lowered: f64) -> DenseCheckedQp {
         let second_difference = |i: usize, j: usize| -> f64 {
             // (D'D)_ij with D_kk = -2, D_k,k+-1 = 1
             (0..n)
@@ -1183,7 +1185,8 @@ mod tests {
                     };
                     dk(i) * dk(j)
                 })
-                .sum()
+                .sum::<f64>()
+                - if i == j { lowered } else { 0.0 }
         };
         let h_entries: Vec<(usize, usize)> = (0..n)
             .flat_map(|j| (j.saturating_sub(2)..=j).map(move |i| (i, j)))
@@ -1219,7 +1222,7 @@ mod tests {
             q,
             b,
             dense,
-        } = second_difference_obstacle(n);
+        } = second_difference_obstacle(n, 0.0);
         // the unconstrained minimizer rises far above the bound (d_15 = 0.02 * 15^4 / 24 ~ 42)
         kkt.set_seeded_rounds(60);
         kkt.seed(&b);
@@ -1415,17 +1418,7 @@ mod tests {
     /// working set its block revisions take 6 rounds.
     fn shifted_obstacle() -> DenseCheckedQp {
         let n = 30;
-        let mut qp = second_difference_obstacle(n);
-        for i in 0..n {
-            qp.dense[i * n + i] -= 1.5e-4;
-        }
-        // the diagonal entries of the upper-triangle pattern, in the order it was built
-        let diagonal = (0..n).map(|j| (j.saturating_sub(2)..=j).count());
-        let mut k = 0;
-        for count in diagonal {
-            k += count;
-            qp.p[k - 1] -= 1.5e-4;
-        }
+        let mut qp = second_difference_obstacle(n, 1.5e-4);
         qp.kkt.predict(&vec![0.0; n], &vec![1.0; n]);
         qp
     }
@@ -1475,7 +1468,7 @@ mod tests {
         assert!(solved.shifted && (s.shift - 8.0 * SHIFT_FIRST / 3.0).abs() < 1e-18);
         assert_obstacle_kkt(&qp, &s);
         // the convex obstacle needs no shift: the shifted limit never applies
-        let convex = second_difference_obstacle(30);
+        let convex = second_difference_obstacle(30, 0.0);
         let s = run(&mut qp.kkt, capped, &convex.p)
             .solution
             .expect("unshifted, 15 rounds");

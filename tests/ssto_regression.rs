@@ -6,7 +6,7 @@
 //! `ascent compare --write-baselines validation/baselines/ssto.json` and commit the file with
 //! the reason.
 
-use ascent_compare::{run_comparison, Baselines, CompareOptions};
+use ascent_compare::{calibration_score, run_comparison, Baselines, CompareOptions};
 
 const BASELINE_FILE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -16,10 +16,9 @@ const PROBLEM_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../problems");
 
 #[test]
 fn energy_state_and_full_dynamic_results_match_the_baselines() {
-    let comparison = run_comparison(&CompareOptions::new(PROBLEM_DIR))
-        .expect("comparison runs")
-        .comparison;
-    let current = Baselines::from_comparison(&comparison, "this test's run");
+    let run = run_comparison(&CompareOptions::new(PROBLEM_DIR)).expect("comparison runs");
+    let comparison = &run.comparison;
+    let current = Baselines::from_comparison(comparison, "this test's run");
     for p in &comparison.problems {
         for f in &p.full {
             eprintln!(
@@ -64,4 +63,36 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
         "drift from the baselines:\n{}",
         drifts.join("\n")
     );
+    // the paper's targets (docs/vehicle-model.md, "Calibration"): every target the committed
+    // calibration meets stays met; the four it misses are named there with their numbers
+    let score = calibration_score(comparison, &run.energy_state, &run.vehicle);
+    let unmet: Vec<&str> = score
+        .targets
+        .iter()
+        .filter(|t| !t.met)
+        .map(|t| t.name.as_str())
+        .collect();
+    for t in &score.targets {
+        eprintln!(
+            "target {}: {} {} (goal {}) {}",
+            t.name,
+            t.measured,
+            t.unit,
+            t.goal,
+            if t.met { "met" } else { "NOT met" }
+        );
+    }
+    assert_eq!(
+        unmet, UNMET_CALIBRATION_TARGETS,
+        "calibration targets not met"
+    );
 }
+
+/// The paper's targets the calibrated vehicle does not meet (docs/vehicle-model.md,
+/// "Calibration").
+const UNMET_CALIBRATION_TARGETS: [&str; 4] = [
+    "min-fuel zoom start altitude",
+    "min-time energy-state time",
+    "envelope points inside",
+    "Table 3: t_W > t_E except at point 7",
+];

@@ -163,18 +163,18 @@ fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Both SSTO problems (the built-in vehicle) on the defaults: Converged at the optimum of the
-/// identical NLP found by CasADi + IPOPT with `tol = 1e-12` and the adaptive barrier update
-/// (validation/reference/same-nlp-optima-ssto.json; on its default barrier IPOPT ends the
-/// minimum-fuel NLP at another local optimum, 125,500.88 lb, docs/performance.md), to 1e-7,
-/// in the pinned SQP iterations (IPOPT on its defaults: 73 and 56).
+/// Both SSTO problems (the built-in, calibrated vehicle) on the defaults: Converged, to 1e-7,
+/// at a local optimum of the identical NLP confirmed by CasADi + IPOPT (`tol = 1e-12`, adaptive
+/// barrier update, started from ascent's solution; validation/reference/same-nlp-optima-ssto.json),
+/// in the pinned SQP iterations (IPOPT on its defaults from the file's guess: 52 and 48; on the
+/// minimum-fuel NLP it reaches another local optimum, 111,183.27 lb against 111,163.60 lb).
 #[test]
 fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
     let path = root().join("validation/reference/same-nlp-optima-ssto.json");
     let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let dir = std::env::temp_dir().join(format!("ascent-suite-ssto-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (name, iterations) in [("ssto-min-fuel", 55), ("ssto-min-time", 29)] {
+    for (name, iterations) in [("ssto-min-fuel", 70), ("ssto-min-time", 28)] {
         let file = format!("problems/{name}.json");
         let optimum = reference["results"]
             .as_array()

@@ -2,6 +2,7 @@
 //! Figs. 6-8): problem set-up, comparison tables, plots and regression baselines.
 
 mod baseline;
+mod calibration;
 mod comparison;
 mod figures;
 mod report;
@@ -9,6 +10,11 @@ mod ssto_problem;
 mod trajectory_features;
 
 pub use baseline::{tolerance, Baselines, ProblemBaseline};
+pub use calibration::{
+    best_level_energy_rate, calibration_score, paper_envelope_points, peak_axial_acceleration_g,
+    zoom_start, CalibrationScore, CalibrationTarget, HEADLINE_TOLERANCE, PAPER_ZOOM_ENERGY_SHARE,
+    PEAK_AXIAL_ACCELERATION_G,
+};
 pub use comparison::{
     run_comparison, CompareOptions, Comparison, ComparisonRun, Findings, FullSolve,
     ProblemComparison, ProblemKind,

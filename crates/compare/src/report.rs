@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use ascent_energy_state::{time_scale_table_text, write_plots, EnergyStateResult};
 use ascent_vehicle::{aero_propulsive_forces, VehicleParameters};
 
+use crate::calibration::{
+    calibration_score, zoom_start, CalibrationScore, PAPER_ZOOM_ENERGY_SHARE,
+};
 use crate::comparison::{Comparison, ProblemComparison, ProblemKind};
 use crate::figures::{
     altitude_velocity_figure, energy_state_polyline, time_history_figure, HistoryPanel,
@@ -95,7 +98,10 @@ pub fn write_outputs(
         &es_files,
         report_file,
         command,
-        &peaks,
+        &RunMeasures {
+            peak_acceleration_g: peaks,
+            calibration: calibration_score(comparison, es, vehicle),
+        },
     );
     write_atomically(report_file, &report)?;
     out.files.push(report_file.to_path_buf());
@@ -286,9 +292,18 @@ fn findings(r: &mut String, problems: &[ProblemComparison]) {
                     if zoom {
                         "This holds for this vehicle."
                     } else {
-                        "This holds only in part for this vehicle: the climb starts at nearly the paper's speed and the energy height changes by only a few percent, but the engine keeps thrusting and pays for most of the altitude, so it is a powered climb rather than a constant-energy zoom."
+                        "This holds only in part for this vehicle: the engine keeps thrusting and pays for most of the altitude, so it is a powered climb rather than a constant-energy zoom."
                     }
                 );
+                if let Some(full) = p.reported_solve() {
+                    let (zh, zv, gain) = zoom_start(full);
+                    let _ = writeln!(
+                        r,
+                        "- Minimum fuel, zoom measured with the paper's own zoom as yardstick (from about 145,000 ft and 24,600 ft/s to orbit it gains {:.1}% of the final energy height and climbs 55,000 ft): over the last {:.1}% of its energy height this solution starts at h = {zh:.0} ft, V = {zv:.0} ft/s and climbs {gain:.0} ft.",
+                        100.0 * PAPER_ZOOM_ENERGY_SHARE,
+                        100.0 * PAPER_ZOOM_ENERGY_SHARE
+                    );
+                }
                 let s = &fd.initial_segment;
                 let _ = writeln!(
                     r,
@@ -313,11 +328,49 @@ fn findings(r: &mut String, problems: &[ProblemComparison]) {
                     if reaches_floor {
                         "The descent to the floor holds."
                     } else {
-                        "This does not hold for this vehicle: it never descends to the floor; with the combustor-pressure limit the thrust no longer grows with density at low altitude (docs/vehicle-model.md), so the fastest ascent climbs while it accelerates, under full throttle, until the weight reaches its lower bound of 50,000 lb."
+                        "This does not hold for this vehicle: it never descends to the floor (docs/vehicle-model.md, \"Calibration\")."
                     }
                 );
             }
         }
+    }
+    let _ = writeln!(r);
+}
+
+/// What the report measures on the run besides the comparison itself.
+struct RunMeasures {
+    /// Peak axial acceleration (g) along each problem's reported full solution.
+    peak_acceleration_g: Vec<(ProblemKind, f64)>,
+    /// The calibration targets.
+    calibration: CalibrationScore,
+}
+
+/// The calibration targets (docs/vehicle-model.md, "Calibration"), measured on this run.
+fn calibration_section(r: &mut String, c: &CalibrationScore) {
+    let _ = writeln!(r, "## Calibration targets\n");
+    let _ = writeln!(
+        r,
+        "What the paper states about its results, measured on this run (`ascent_compare::calibration_score`; the targets and the calibration search: docs/vehicle-model.md, \"Calibration\"). {} of {} met.\n",
+        c.met, c.total
+    );
+    let _ = writeln!(r, "| target | paper, with tolerance | this run | met |");
+    let _ = writeln!(r, "|---|---|---|---|");
+    for t in &c.targets {
+        let value = if !t.measured.is_finite() {
+            "-".to_string()
+        } else if t.measured.abs() >= 100.0 || t.measured.fract() == 0.0 {
+            format!("{:.0} {}", t.measured, t.unit)
+        } else {
+            format!("{:.2} {}", t.measured, t.unit)
+        };
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} |",
+            t.name,
+            t.goal,
+            value,
+            if t.met { "yes" } else { "**no**" }
+        );
     }
     let _ = writeln!(r);
 }
@@ -329,8 +382,9 @@ fn report_markdown(
     es_files: &[PathBuf],
     report_file: &Path,
     command: &str,
-    peak_acceleration_g: &[(ProblemKind, f64)],
+    measured: &RunMeasures,
 ) -> String {
+    let (peak_acceleration_g, calibration) = (&measured.peak_acceleration_g, &measured.calibration);
     let mut r = String::new();
     let _ = writeln!(
         r,
@@ -369,6 +423,7 @@ fn report_markdown(
     let _ = writeln!(r);
     let _ = writeln!(r, "## The paper's findings, measured\n");
     findings(&mut r, &comparison.problems);
+    calibration_section(&mut r, calibration);
     let _ = writeln!(r, "## Time-scale analysis (Tables 2-3 analogs)\n");
     let _ = writeln!(
         r,
@@ -400,7 +455,7 @@ fn report_markdown(
     let _ = writeln!(r, "## Why the numbers differ from the paper\n");
     let _ = writeln!(r, "The paper's vehicle data (its Ref. 6) is not public; this vehicle is the project's own model of the same class (docs/vehicle-model.md), calibrated to what the paper states (300,000 lb, 150 ft, propulsive coefficients, Isp levels, about 5 g at the start, the envelope points). The absolute fuel and time therefore differ; what is compared is the agreement between the two methods and the qualitative shape of the trajectories. The differences per problem are in the tables above, with signs.\n");
     let _ = writeln!(r, "Measured reasons:\n");
-    for (kind, peak) in peak_acceleration_g {
+    for (kind, peak) in peak_acceleration_g.iter() {
         let _ = writeln!(r, "- The full-dynamic {} solution reaches an axial acceleration (Th_installed - D)/W of {peak:.1} g (the paper: about 5 g at the lower speeds). This vehicle's thrust still grows with air density below the combustor-pressure limit, so fast accelerations at low altitude are cheap; the flight times are correspondingly shorter than the paper's.", kind.name());
     }
     let carried = es.mission.initial_weight_lb - 50_000.0;

@@ -35,7 +35,7 @@ fn energy_gamma_weight_times_from_the_vehicle_state_rates_and_eq13() {
     let w0 = 150_000.0;
     for (h, v, a, phi) in [
         (60_000.0, 10_000.0, 0.05, 1.0),
-        (140_000.0, 20_000.0, -0.05, 2.0),
+        (140_000.0, 20_000.0, -0.05, 0.8),
     ] {
         let c = characteristic_times(&p, h, v, a, phi, w0, &r).unwrap();
         let (rates, _) = state_rates(&p, [h, v, 0.0, w0], [a, phi]).unwrap();

@@ -20,8 +20,8 @@ fn brute_force(
     let w = mission.energy_state_weight_lb;
     let levels = energy_levels(mission, n);
     let phis: Vec<f64> = match objective {
-        PathObjective::MinimumTime => vec![2.0],
-        PathObjective::MinimumFuel => (1..=(2.0 / dphi).round() as usize)
+        PathObjective::MinimumTime => vec![p.max_equivalence_ratio],
+        PathObjective::MinimumFuel => (1..=(p.max_equivalence_ratio / dphi).round() as usize)
             .map(|k| k as f64 * dphi)
             .collect(),
     };
@@ -72,7 +72,7 @@ fn min_fuel_and_min_time_integrals_match_a_brute_force_fine_grid() {
         // first branch (E-dot ~200,000 ft/s) switches to the high-altitude branch (E-dot
         // ~9,400 ft/s) near E = 3.2e6 ft; the brute force's trapezoid straddles that switch
         // (measured time difference 1.2% at 160 levels, 0.9% at 320; fuel 0.3% at both).
-        (PathObjective::MinimumFuel, 320, 2_000.0, 0.1),
+        (PathObjective::MinimumFuel, 320, 2_000.0, 0.05),
     ] {
         let path = energy_state_path(&p, &mission, objective, &options).unwrap();
         assert_eq!(path.status, PathStatus::Complete);
@@ -86,8 +86,17 @@ fn min_fuel_and_min_time_integrals_match_a_brute_force_fine_grid() {
             "{objective:?} fuel {} vs {f}",
             path.fuel_lb
         );
+        // The time is not what the min-fuel path optimizes: near the flat maximum of dE/dW_f
+        // the fuel is second-order and the time first-order sensitive to the point picked
+        // (measured: the brute force's time moves 1,051 -> 1,054 s from 2,000 to 1,000 ft
+        // steps while its fuel moves towards the method's, 139,942 -> 139,883 lb against
+        // 139,818 lb), so the min-fuel time is checked to 2%.
+        let time_tolerance = match objective {
+            PathObjective::MinimumTime => 0.01,
+            PathObjective::MinimumFuel => 0.02,
+        };
         assert!(
-            ((path.time_s - t) / t).abs() < 0.01,
+            ((path.time_s - t) / t).abs() < time_tolerance,
             "{objective:?} time {} vs {t}",
             path.time_s
         );

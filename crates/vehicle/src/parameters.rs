@@ -46,6 +46,12 @@ pub struct VehicleParameters {
     /// Blend width w (dimensionless, in ln p) of the smooth limit
     /// ln p2 = smooth_min(ln p2_geom, ln p2_max, w); p2 = p2_geom (1 + (p2_geom/p2_max)^(1/w))^(-w).
     pub combustor_pressure_limit_blend: f64,
+    /// Exponent n (-) of the inlet's density schedule: the scheduled inlet passes the fraction
+    /// (1 + rho_inf/rho_ref)^(-n) of the geometric capture (spilling the rest), so captured air
+    /// grows like rho_inf^(1 - n) where rho_inf >> rho_ref. 0 switches the schedule off.
+    pub capture_density_exponent: f64,
+    /// Reference freestream density rho_ref (slug/ft^3) of the inlet's density schedule.
+    pub capture_reference_density_slug_per_ft3: f64,
     /// Stoichiometric hydrogen/air mass ratio f_st.
     pub stoichiometric_fuel_air_ratio: f64,
     /// Hydrogen lower heating value h_PR (BTU/lb).
@@ -86,19 +92,21 @@ impl Default for VehicleParameters {
             forebody_angle_rad: 0.12,
             engine_length_ft: 30.0,
             afterbody_angle_rad: 0.30,
-            cowl_lip_height_ft: 7.0,
+            cowl_lip_height_ft: 5.0,
             diffuser_area_ratio: 0.5,
             diffuser_pressure_recovery: 0.85,
             nozzle_area_ratio: 2.5,
             combustion_efficiency_max: 0.95,
-            combustion_pressure_scale_psf: 100.0,
-            max_combustor_entry_pressure_psf: 5_000.0,
-            combustor_pressure_limit_blend: 0.1,
+            combustion_pressure_scale_psf: 40.0,
+            max_combustor_entry_pressure_psf: 10_000.0,
+            combustor_pressure_limit_blend: 1.0,
+            capture_density_exponent: 0.25,
+            capture_reference_density_slug_per_ft3: 3e-4,
             stoichiometric_fuel_air_ratio: 0.0292,
             fuel_heating_value_btu_per_lb: 51_571.0,
             min_combustor_exit_mach: 1.2,
             choking_blend_width: 0.01,
-            max_equivalence_ratio: 2.0,
+            max_equivalence_ratio: 1.0,
             equivalence_blend_width: 0.05,
             wall_temperature_r: 2_000.0,
             alpha_min_rad: -0.10,
@@ -166,7 +174,7 @@ impl VehicleParameters {
 
     /// Checks every parameter; the error names the field and the valid range.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        let fields: [(&str, f64); 27] = [
+        let fields: [(&str, f64); 28] = [
             ("gross_weight_lb", self.gross_weight_lb),
             ("length_ft", self.length_ft),
             ("width_ft", self.width_ft),
@@ -193,6 +201,10 @@ impl VehicleParameters {
             (
                 "combustor_pressure_limit_blend",
                 self.combustor_pressure_limit_blend,
+            ),
+            (
+                "capture_reference_density_slug_per_ft3",
+                self.capture_reference_density_slug_per_ft3,
             ),
             (
                 "stoichiometric_fuel_air_ratio",
@@ -280,6 +292,15 @@ impl VehicleParameters {
             self.combustor_pressure_limit_blend <= 1.0,
             "combustor_pressure_limit_blend",
             "must be in (0, 1] (width in ln p2 of the smooth pressure limit)".into(),
+        )?;
+        check(
+            self.capture_density_exponent.is_finite()
+                && (0.0..1.0).contains(&self.capture_density_exponent),
+            "capture_density_exponent",
+            format!(
+                "must be in [0, 1) (captured air grows like density^(1 - n)), got {}",
+                self.capture_density_exponent
+            ),
         )?;
         check(
             self.stoichiometric_fuel_air_ratio < 0.2,

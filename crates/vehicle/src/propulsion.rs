@@ -105,9 +105,13 @@ pub(crate) fn engine<D: DualNum<Primitive = f64> + Copy>(
     // ln p2 = smooth_min(ln p2_geom, ln p2_max, w). With the combustor area, M2 and T2 of the
     // design point kept, p2 and rho2 scale with the captured mass flow, so the captured fraction
     // is s = p2 / p2_geom (1 below the limit, p2_max / p2_geom far above it).
+    // Density schedule of the inlet: it passes (1 + rho_inf/rho_ref)^(-n) of the geometric
+    // flow, spilling the rest, before the pressure limit acts on what is left.
     let ln_p2_geom = p2_geom.ln();
+    let ln_density_fraction = (fs.density / p.capture_reference_density_slug_per_ft3 + 1.0).ln()
+        * (-p.capture_density_exponent);
     let ln_p2 = smooth_min(
-        ln_p2_geom,
+        ln_p2_geom + ln_density_fraction,
         D::from(p.max_combustor_entry_pressure_psf.ln()),
         p.combustor_pressure_limit_blend,
     );

@@ -58,9 +58,18 @@ fn check_point(p: &VehicleParameters, x: [f64; 4]) {
     }
 }
 
+/// The default vehicle with the throttle range widened to phi = 2, so that the rich side of
+/// the burned-fraction blend (and phi > 1 generally) is inside the validity range.
+fn rich() -> VehicleParameters {
+    VehicleParameters {
+        max_equivalence_ratio: 2.0,
+        ..VehicleParameters::default()
+    }
+}
+
 #[test]
 fn first_derivatives_over_the_envelope() {
-    let p = VehicleParameters::default();
+    let p = rich();
     for h in [25_000.0, 70_000.0, 115_000.0, 160_000.0] {
         for v in [6_000.0, 12_000.0, 18_000.0, 24_500.0] {
             for alpha in [-0.07, 0.0, 0.08, 0.2] {
@@ -74,7 +83,7 @@ fn first_derivatives_over_the_envelope() {
 
 #[test]
 fn first_derivatives_inside_the_blends() {
-    let p = VehicleParameters::default();
+    let p = rich();
     let tau_u = p.geometry().upper_surface_angle_rad;
     // Upper surface (tau_u - alpha = +-0.005) and nacelle (alpha = +-0.005) inside the
     // shock/expansion blend; phi near 1 inside the burned-fraction blend; layer boundary

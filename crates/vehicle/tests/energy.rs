@@ -35,7 +35,7 @@ fn energy_rate_matches_the_integrated_states() {
     let p = VehicleParameters::default();
     for (h, v, gamma, w, alpha, phi) in [
         (38_000.0, 5_800.0, 0.0, 300_000.0, 0.0, 0.4),
-        (90_000.0, 14_000.0, 0.1, 180_000.0, 0.1, 1.2),
+        (90_000.0, 14_000.0, 0.1, 180_000.0, 0.1, 0.9),
     ] {
         let (r, _) = state_rates(&p, [h, v, gamma, w], [alpha, phi]).unwrap();
         let chain = r.altitude_rate + v * r.velocity_rate / G0;

@@ -10,10 +10,20 @@ const V: f64 = 15_000.0;
 const ALPHA: f64 = 0.02;
 const PHI: f64 = 1.0;
 
+/// A sharp limit at 5,000 psf (blend 0.1), the density schedule off: the limit alone.
+fn limited() -> VehicleParameters {
+    VehicleParameters {
+        max_combustor_entry_pressure_psf: 5_000.0,
+        combustor_pressure_limit_blend: 0.1,
+        capture_density_exponent: 0.0,
+        ..VehicleParameters::default()
+    }
+}
+
 fn unlimited() -> VehicleParameters {
     VehicleParameters {
         max_combustor_entry_pressure_psf: 1e12,
-        ..VehicleParameters::default()
+        ..limited()
     }
 }
 
@@ -38,7 +48,7 @@ fn altitude_of_double_density(h: f64) -> f64 {
 
 #[test]
 fn captured_flow_saturates_far_above_the_limit_and_is_unchanged_below() {
-    let p = VehicleParameters::default();
+    let p = limited();
     let free = unlimited();
     let p2_max = p.max_combustor_entry_pressure_psf;
 
@@ -86,7 +96,7 @@ fn captured_flow_saturates_far_above_the_limit_and_is_unchanged_below() {
 
 #[test]
 fn combustor_entry_pressure_never_exceeds_the_limit() {
-    let p = VehicleParameters::default();
+    let p = limited();
     let free = unlimited();
     let mut above = 0;
     for h in [0.0, 20_000.0, 40_000.0, 60_000.0, 90_000.0] {
@@ -118,7 +128,7 @@ fn combustor_entry_pressure_never_exceeds_the_limit() {
 /// central differences of the exact first derivatives, inside the pressure-limit blend.
 #[test]
 fn second_derivatives_are_exact_inside_the_limit_blend() {
-    let p = VehicleParameters::default();
+    let p = limited();
     // p2_geom is close to p2_max here (captured fraction near 2^-0.1 = 0.93).
     let (h0, v0, a0) = (35_000.0, 10_000.0, 0.0);
     let s = aero_propulsive_forces(&p, h0, v0, a0, PHI)

@@ -184,8 +184,8 @@ def main():
         return (4.0 * (f(0.5 * d) - f(-0.5 * d)) / d - (f(d) - f(-d)) / (2.0 * d)) / 3.0
 
     fd_points = [("SSTO start", (38_000.0, 5_800.0, 0.0, 300_000.0, 0.03, 0.6)),
-                 ("upper blend", (120_000.0, 16_000.0, 0.01, 180_000.0, hv.geometry(p)[1] + 0.003, 1.2)),
-                 ("high, fast", (180_000.0, 24_000.0, 0.05, 140_000.0, 0.08, 1.0))]
+                 ("upper blend", (120_000.0, 16_000.0, 0.01, 180_000.0, hv.geometry(p)[1] + 0.003, 0.9)),
+                 ("high, fast", (180_000.0, 24_000.0, 0.05, 140_000.0, 0.08, 0.95))]
     typical = np.array([1e5, 1e4, 0.1, 1e5, 0.1, 1.0])  # h ft, V ft/s, gamma rad, W lb, alpha rad, phi
     worst_fd = (0.0, None)
     print("\nFirst derivatives: CasADi Jacobian vs central differences of `ascent vehicle` "

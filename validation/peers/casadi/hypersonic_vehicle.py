@@ -73,19 +73,21 @@ DEFAULT_PARAMETERS = {
     "forebody_angle_rad": 0.12,
     "engine_length_ft": 30.0,
     "afterbody_angle_rad": 0.30,
-    "cowl_lip_height_ft": 7.0,
+    "cowl_lip_height_ft": 5.0,
     "diffuser_area_ratio": 0.5,
     "diffuser_pressure_recovery": 0.85,
     "nozzle_area_ratio": 2.5,
     "combustion_efficiency_max": 0.95,
-    "combustion_pressure_scale_psf": 100.0,
-    "max_combustor_entry_pressure_psf": 5_000.0,
-    "combustor_pressure_limit_blend": 0.1,
+    "combustion_pressure_scale_psf": 40.0,
+    "max_combustor_entry_pressure_psf": 10_000.0,
+    "combustor_pressure_limit_blend": 1.0,
+    "capture_density_exponent": 0.25,
+    "capture_reference_density_slug_per_ft3": 3e-4,
     "stoichiometric_fuel_air_ratio": 0.0292,
     "fuel_heating_value_btu_per_lb": 51_571.0,
     "min_combustor_exit_mach": 1.2,
     "choking_blend_width": 0.01,
-    "max_equivalence_ratio": 2.0,
+    "max_equivalence_ratio": 1.0,
     "equivalence_blend_width": 0.05,
     "wall_temperature_r": 2_000.0,
     "alpha_min_rad": -0.10,
@@ -451,7 +453,10 @@ def engine(p, pressure, density, temperature, velocity, shock, alpha, phi):
     p2_geom = p02_geom / isentropic_p0_over_p(m2, G)
 
     ln_p2_geom = ca.log(p2_geom)
-    ln_p2 = smooth_min(ln_p2_geom, math.log(p["max_combustor_entry_pressure_psf"]),
+    # density schedule of the inlet (docs/vehicle-model.md, Propulsion, step 3b)
+    ln_density_fraction = -p["capture_density_exponent"] * ca.log(
+        1.0 + density / p["capture_reference_density_slug_per_ft3"])
+    ln_p2 = smooth_min(ln_p2_geom + ln_density_fraction, math.log(p["max_combustor_entry_pressure_psf"]),
                        p["combustor_pressure_limit_blend"])
     captured_fraction = ca.exp(ln_p2 - ln_p2_geom)
     p2 = p2_geom * captured_fraction

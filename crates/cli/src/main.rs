@@ -38,6 +38,8 @@ enum Command {
         /// Directory for SVG plots of states and controls vs time (created if missing).
         #[arg(long)]
         plots: Option<PathBuf>,
+        #[command(flatten)]
+        overrides: solve::Overrides,
     },
     /// Validate a problem file and print its dimensions.
     Check {
@@ -109,9 +111,10 @@ enum Command {
         /// Weight (lb; default the gross weight of the parameter file).
         #[arg(long)]
         weight: Option<f64>,
-        /// Vehicle parameter file.
-        #[arg(long, default_value = "problems/vehicles/generic-hypersonic.json")]
-        vehicle: PathBuf,
+        /// Vehicle parameter file (default: the built-in vehicle, whose parameters are those
+        /// of problems/vehicles/generic-hypersonic.json, compiled in).
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
     },
 }
 
@@ -165,7 +168,8 @@ fn main() -> ExitCode {
             problem,
             output,
             plots,
-        } => solve::run(&problem, output, plots),
+            overrides,
+        } => solve::run(&problem, output, plots, &overrides),
         Command::Check { problem } => check::run(&problem),
         Command::Compare {
             problems,
@@ -203,7 +207,7 @@ fn main() -> ExitCode {
             weight,
             vehicle,
         } => vehicle::run(
-            &vehicle,
+            vehicle.as_deref(),
             &vehicle::Condition {
                 h,
                 v,

@@ -1,15 +1,133 @@
 //! `ascent solve PROBLEM.json [-o RESULT.json] [--plots DIR]`.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use ascent_problem::{load_problem, write_result, ResultFile};
+use ascent_problem::{
+    compile_problem, parse_problem_file, write_result, CompiledProblem, InputError, ResultFile,
+};
 use ascent_shooting::solve;
+use clap::Args;
 
 use crate::exit_code::{of_status, BAD_INPUT, OUTPUT_ERROR};
 
-/// Solves the problem file; returns the exit code.
-pub fn run(path: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u8 {
-    let compiled = match load_problem(path) {
+/// Settings of `ascent solve` that take the place of the problem file's.
+#[derive(Args, Clone, Debug, Default)]
+pub struct Overrides {
+    /// Shooting intervals N (replaces transcription.intervals).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub intervals: Option<u32>,
+    /// SQP iteration limit (replaces solver.max_iterations).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_iterations: Option<u32>,
+    /// Tolerance on the constraint violation, stationarity and complementarity (replaces
+    /// solver.tolerance).
+    #[arg(long, value_parser = positive_number)]
+    pub tolerance: Option<f64>,
+    /// Start from the nodes of a result file written by `ascent solve` (a warm start; the
+    /// `result` guess method with this file, path relative to the current directory).
+    #[arg(long, value_name = "RESULT.json")]
+    pub guess: Option<PathBuf>,
+    /// Log detail: 0 silent, 1 one line per iteration, 2 details (replaces solver.verbosity).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(0..=2), conflicts_with = "quiet")]
+    pub verbosity: Option<u8>,
+    /// No iteration log (verbosity 0).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+fn positive_number(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a positive number, got {v}")),
+        Err(e) => Err(format!("not a number ({e})")),
+    }
+}
+
+impl Overrides {
+    /// The overrides as option name -> value text, as recorded in the result file.
+    fn recorded(&self) -> BTreeMap<String, String> {
+        let mut m = BTreeMap::new();
+        if let Some(n) = self.intervals {
+            m.insert("intervals".into(), n.to_string());
+        }
+        if let Some(n) = self.max_iterations {
+            m.insert("max-iterations".into(), n.to_string());
+        }
+        if let Some(t) = self.tolerance {
+            m.insert("tolerance".into(), format!("{t:e}"));
+        }
+        if let Some(g) = &self.guess {
+            m.insert("guess".into(), g.display().to_string());
+        }
+        if let Some(v) = self.verbosity() {
+            m.insert("verbosity".into(), v.to_string());
+        }
+        m
+    }
+
+    fn verbosity(&self) -> Option<u8> {
+        if self.quiet {
+            Some(0)
+        } else {
+            self.verbosity
+        }
+    }
+}
+
+/// Reads, parses, applies the command-line overrides to and compiles a problem file.
+fn load_with_overrides(path: &Path, o: &Overrides) -> Result<CompiledProblem, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read problem file {}: {e}", path.display()))?;
+    let in_file = |e: InputError| format!("{}: {e}", path.display());
+    let mut file = parse_problem_file(&text).map_err(in_file)?;
+    if let Some(n) = o.intervals {
+        file.transcription.intervals = n as usize;
+    }
+    if let Some(n) = o.max_iterations {
+        file.solver.max_iterations = n as usize;
+    }
+    if let Some(t) = o.tolerance {
+        file.solver.tolerance = t;
+    }
+    if let Some(v) = o.verbosity() {
+        file.solver.verbosity = v;
+    }
+    if let Some(g) = &o.guess {
+        let absolute = std::fs::canonicalize(g).map_err(|e| {
+            format!(
+                "--guess {}: cannot read the result file ({e}); give a result file written by `ascent solve`",
+                g.display()
+            )
+        })?;
+        file.guess.method = ascent_problem::GuessMethod::Result;
+        file.guess.file = Some(absolute.display().to_string());
+    }
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut compiled = compile_problem(&file, &base).map_err(|e| {
+        let text = format!("{}: {e}", path.display());
+        match (o.guess.as_ref(), e.path.starts_with("guess")) {
+            (Some(g), true) => format!("{text} (the guess given by --guess {})", g.display()),
+            _ => text,
+        }
+    })?;
+    if compiled.name.is_empty() {
+        compiled.name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+    }
+    Ok(compiled)
+}
+
+/// Solves the problem file with the command-line overrides; returns the exit code.
+pub fn run(
+    path: &Path,
+    output: Option<PathBuf>,
+    plots: Option<PathBuf>,
+    overrides: &Overrides,
+) -> u8 {
+    let compiled = match load_with_overrides(path, overrides) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");
@@ -46,7 +164,8 @@ pub fn run(path: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u8 {
             return BAD_INPUT;
         }
     };
-    let result = ResultFile::new(&compiled, &solution);
+    let mut result = ResultFile::new(&compiled, &solution);
+    result.overrides = overrides.recorded();
     let mut code = of_status(solution.status);
     if let Err(e) = write_result(&output, &result) {
         eprintln!(

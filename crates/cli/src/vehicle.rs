@@ -17,11 +17,17 @@ pub struct Condition {
     pub weight: Option<f64>,
 }
 
-pub fn run(vehicle_file: &Path, c: &Condition) -> u8 {
-    let vehicle = match VehicleParameters::from_json_file(vehicle_file) {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("error: --vehicle {}: {e}", vehicle_file.display());
+/// Reports the condition for the vehicle of `vehicle_file`, or the built-in vehicle (the
+/// compiled-in defaults, equal to problems/vehicles/generic-hypersonic.json) without one.
+pub fn run(vehicle_file: Option<&Path>, c: &Condition) -> u8 {
+    let vehicle = match vehicle_file.map(VehicleParameters::from_json_file) {
+        None => VehicleParameters::default(),
+        Some(Ok(v)) => v,
+        Some(Err(e)) => {
+            eprintln!(
+                "error: --vehicle {}: {e}",
+                vehicle_file.unwrap_or(Path::new("")).display()
+            );
             return exit_code::BAD_INPUT;
         }
     };

@@ -48,6 +48,34 @@ fn vehicle_condition_report_is_consistent_json() {
 }
 
 #[test]
+fn vehicle_needs_no_file_and_works_from_any_directory() {
+    // the built-in vehicle is compiled in: from a directory with no problems/ folder the
+    // report equals the one of the shipped parameter file, bit for bit
+    let elsewhere = std::env::temp_dir().join(format!("ascent-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let condition = [
+        "vehicle", "--h", "100000", "--v", "15000", "--alpha", "0.03", "--phi", "0.8",
+    ];
+    let built_in = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(condition)
+        .current_dir(&elsewhere)
+        .output()
+        .unwrap();
+    assert_eq!(
+        built_in.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&built_in.stderr)
+    );
+    let file = repo("problems/vehicles/generic-hypersonic.json");
+    let mut with_file: Vec<&str> = condition.to_vec();
+    with_file.extend(["--vehicle", file.to_str().unwrap()]);
+    let from_file = ascent(&with_file);
+    assert_eq!(from_file.status.code(), Some(0));
+    assert_eq!(built_in.stdout, from_file.stdout);
+}
+
+#[test]
 fn vehicle_outside_its_validity_is_bad_input() {
     let o = ascent(&[
         "vehicle", "--h", "60000", "--v", "10000", "--alpha", "0.6", "--phi", "1",

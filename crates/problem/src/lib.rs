@@ -24,7 +24,7 @@ mod user_model;
 
 pub use convert::{compile_problem, load_problem, parse_problem_file, CompiledProblem, Sense};
 pub use error::InputError;
-pub use format::ProblemFile;
+pub use format::{GuessMethod, ProblemFile};
 pub use non_smooth::{non_smooth_terms, NonSmoothTerm};
 pub use result::{
     write_atomically, write_result, ConstraintViolations, IterationRow, Multipliers, NamedUnit,

@@ -151,6 +151,10 @@ pub struct ResultFile {
     pub multipliers: Multipliers,
     /// SQP iteration history.
     pub history: Vec<IterationRow>,
+    /// Settings given on the command line over the problem file's (`ascent solve
+    /// --intervals ...`), by option name with the value as given; empty without overrides.
+    #[serde(default)]
+    pub overrides: BTreeMap<String, String>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -227,6 +231,7 @@ impl ResultFile {
                     speculative_qp: h.speculative_qp,
                 })
                 .collect(),
+            overrides: BTreeMap::new(),
         }
     }
 }

@@ -51,7 +51,7 @@ pub fn run(args: &BenchArgs) -> u8 {
         let mut compiled = match load_problem(path) {
             Ok(p) => p,
             Err(e) => {
-                eprintln!("error: {e}");
+                eprintln!("error: {}: {e}", path.display());
                 return exit_code::BAD_INPUT;
             }
         };

@@ -13,7 +13,7 @@ pub fn run(path: &Path) -> u8 {
     let p = match load_problem(path) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}: {e}", path.display());
             return BAD_INPUT;
         }
     };
@@ -112,7 +112,7 @@ pub fn run(path: &Path) -> u8 {
             );
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}: {e}", path.display());
             return BAD_INPUT;
         }
     }

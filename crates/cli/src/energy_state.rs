@@ -27,8 +27,21 @@ struct EnergyStateFile {
 fn load(problem: &Path) -> Result<(VehicleParameters, Mission, EnergyStateOptions), String> {
     let text = std::fs::read_to_string(problem)
         .map_err(|e| format!("cannot read {}: {e}", problem.display()))?;
-    let file: EnergyStateFile =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", problem.display()))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let file: EnergyStateFile = serde_json::from_str(text).map_err(|e| {
+        let looks_like_a_problem = serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .is_some_and(|v| v.get("model").is_some());
+        if looks_like_a_problem {
+            format!(
+                "{}: this is an optimal control problem file (it has \"model\"); `ascent energy-state` reads an analysis file {{\"vehicle\", \"mission\", \"options\"}} (docs/cli.md); solve this one with `ascent solve {}`",
+                problem.display(),
+                problem.display()
+            )
+        } else {
+            format!("{}: {e}", problem.display())
+        }
+    })?;
     let vehicle = match &file.vehicle {
         serde_json::Value::String(path) => {
             let base = problem.parent().unwrap_or(Path::new("."));

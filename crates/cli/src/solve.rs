@@ -78,7 +78,7 @@ impl Overrides {
 /// Reads, parses, applies the command-line overrides to and compiles a problem file.
 fn load_with_overrides(path: &Path, o: &Overrides) -> Result<CompiledProblem, String> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read problem file {}: {e}", path.display()))?;
+        .map_err(|e| format!("{}: cannot read the problem file: {e}", path.display()))?;
     let in_file = |e: InputError| format!("{}: {e}", path.display());
     let mut file = parse_problem_file(&text).map_err(in_file)?;
     if let Some(n) = o.intervals {

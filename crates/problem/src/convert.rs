@@ -142,6 +142,18 @@ fn builtin_vehicle(
 /// Parses problem-file text; errors name the JSON path (unknown keys, missing fields,
 /// wrong types, invalid JSON).
 pub fn parse_problem_file(text: &str) -> Result<ProblemFile, InputError> {
+    // a UTF-8 byte-order mark (some Windows editors write one) is not part of the JSON
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if let Ok(serde_json::Value::Object(top)) = serde_json::from_str::<serde_json::Value>(text) {
+        if !top.contains_key("model")
+            && (top.contains_key("mission") || top.contains_key("vehicle"))
+        {
+            return Err(InputError::new(
+                "",
+                "this is an energy-state analysis file (it has \"vehicle\"/\"mission\" and no \"model\"); run it with `ascent energy-state FILE` (docs/cli.md)",
+            ));
+        }
+    }
     let mut de = serde_json::Deserializer::from_str(text);
     let file: ProblemFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
@@ -162,14 +174,10 @@ pub fn parse_problem_file(text: &str) -> Result<ProblemFile, InputError> {
 }
 
 /// Reads, parses and compiles a problem file (relative paths inside it are relative to
-/// its directory).
+/// its directory). The error does not repeat the file's path: the caller names it.
 pub fn load_problem(path: &Path) -> Result<CompiledProblem, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            "",
-            format!("cannot read problem file {}: {e}", path.display()),
-        )
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::new("", format!("cannot read the problem file: {e}")))?;
     let file = parse_problem_file(&text)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut compiled = compile_problem(&file, &base)?;

@@ -133,6 +133,20 @@ fn lex(text: &str) -> Result<Vec<(Token, usize)>, ParseError> {
             }
             tokens.push((Token::Name(chars[start..i].iter().collect()), column));
         } else {
+            if c == '*' && chars.get(i + 1) == Some(&'*') {
+                return Err(ParseError {
+                    column,
+                    message: "'**' is not an operator; write a power as x^2".into(),
+                });
+            }
+            if matches!(c, '<' | '>' | '=' | '!') {
+                return Err(ParseError {
+                    column,
+                    message: format!(
+                        "unexpected character '{c}': an expression has no comparisons; write a constraint as its expression with \"lower\" and/or \"upper\" bounds (docs/problem-format.md)"
+                    ),
+                });
+            }
             let token = match c {
                 '+' | '-' | '*' | '/' | '^' => Token::Op(c),
                 '(' => Token::LParen,

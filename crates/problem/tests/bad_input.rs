@@ -202,6 +202,25 @@ fn expressions_that_do_not_parse_give_the_column() {
         "objective.minimize",
         &["unexpected character '$' at column 4"],
     );
+    // Python's power and comparisons get a hint to the project's way of writing them
+    expect(
+        "\"v\": \"a\"",
+        "\"v\": \"a**2\"",
+        "model.dynamics.v",
+        &["'**' is not an operator", "x^2", "column 2"],
+    );
+    expect(
+        "\"v\": \"a\"",
+        "\"v\": \"a + u <= 1\"",
+        "model.dynamics.v",
+        &["no comparisons", "\"lower\"", "\"upper\"", "column 7"],
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted() {
+    let with_bom = format!("\u{feff}{GOOD}");
+    assert!(compile(&with_bom).is_ok());
 }
 
 #[test]

@@ -1,0 +1,98 @@
+//! Error messages a user reads (docs/cli.md): every error names the file, a file given to the
+//! wrong command is told which command reads it, a byte-order mark is accepted.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn ascent(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .output()
+        .expect("run the ascent binary")
+}
+
+fn scratch(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ascent-messages-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn a_file_given_to_the_wrong_command_is_told_which_command_reads_it() {
+    let analysis = repo("problems/ssto-energy-state.json");
+    let problem = repo("problems/benchmarks/goddard.json");
+    let d = scratch("wrong");
+    let out = d.join("out.json");
+    let solve = [
+        "solve",
+        analysis.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let check = ["check", analysis.to_str().unwrap()];
+    for (command, args) in [("solve", &solve[..]), ("check", &check[..])] {
+        let o = ascent(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert!(err.contains("ascent energy-state"), "{command}: {err}");
+        assert!(err.contains("ssto-energy-state.json"), "{command}: {err}");
+    }
+    let o = ascent(&[
+        "energy-state",
+        problem.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("ascent solve"), "{err}");
+    assert!(err.contains("goddard.json"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn errors_in_a_problem_file_name_the_file_and_the_field() {
+    let d = scratch("names");
+    let bad = d.join("bad-power.json");
+    let text = std::fs::read_to_string(repo("problems/benchmarks/brachistochrone.json"))
+        .unwrap()
+        .replacen("\"dynamics\": {", "\"dynamics\": {\"zz\": \"1\", ", 1);
+    std::fs::write(&bad, text).unwrap();
+    for command in ["check", "solve", "bench"] {
+        let o = ascent(&[command, bad.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert!(err.contains("bad-power.json"), "{command}: {err}");
+        assert!(err.contains("model.dynamics"), "{command}: {err}");
+    }
+}
+
+#[test]
+fn a_problem_file_with_a_byte_order_mark_solves() {
+    let d = scratch("bom");
+    let file = d.join("bom.json");
+    let text = std::fs::read_to_string(repo("problems/benchmarks/brachistochrone.json"))
+        .unwrap()
+        .replace("\"$schema\": \"../../docs/problem.schema.json\",", "");
+    std::fs::write(&file, format!("\u{feff}{text}")).unwrap();
+    let out = d.join("r.json");
+    let o = ascent(&[
+        "solve",
+        file.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -24,6 +24,9 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Replace existing read-only output files (they keep their permissions, owner and group).
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand)]
@@ -163,6 +166,7 @@ fn main() -> ExitCode {
     join_rayon_pool();
     handle_interrupts();
     let cli = Cli::parse();
+    output_paths::set_force(cli.force);
     let code = match cli.command {
         Command::Solve {
             problem,

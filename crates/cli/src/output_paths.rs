@@ -1,9 +1,10 @@
 //! Output paths checked before the work starts, so that a long solve never ends in an
 //! output that cannot be written: a file's folder is created if missing and must be
 //! writable, a file path must not be a folder, a folder path must not be a file, and an
-//! existing read-only file is not replaced.
+//! existing read-only file is not replaced (unless `--force`).
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The folder a file path writes into (`.` for a bare file name).
 fn folder_of(file: &Path) -> PathBuf {
@@ -39,6 +40,14 @@ fn writable_folder(dir: &Path, what: &str) -> Result<(), String> {
         })
 }
 
+/// `--force`: existing read-only output files are replaced (keeping their permissions).
+static FORCE: AtomicBool = AtomicBool::new(false);
+
+/// Sets `--force` for this run.
+pub fn set_force(force: bool) {
+    FORCE.store(force, Ordering::Relaxed);
+}
+
 /// Checks an output file path (`what` names it in the message, e.g. "result file").
 pub fn check_file(path: &Path, what: &str) -> Result<(), String> {
     if path.is_dir() {
@@ -49,10 +58,10 @@ pub fn check_file(path: &Path, what: &str) -> Result<(), String> {
         ));
     }
     if let Ok(meta) = std::fs::metadata(path) {
-        if meta.permissions().readonly() {
+        if meta.permissions().readonly() && !FORCE.load(Ordering::Relaxed) {
             return Err(format!(
                 "the {what} {} exists and is read-only: it is not replaced; choose another \
-                 path or make it writable",
+                 path, make it writable, or give --force to replace it (it stays read-only)",
                 path.display()
             ));
         }

@@ -94,7 +94,59 @@ fn a_read_only_result_file_is_not_replaced() {
         out.to_str().unwrap(),
     ]);
     refused(&o, &out, "read-only: it is not replaced");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
+    // --force replaces it, and it stays read-only
+    let o = ascent(&[
+        "solve",
+        problem().to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--force",
+        "-q",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("\"status\": \"Converged\""));
+    assert!(std::fs::metadata(&out).unwrap().permissions().readonly());
+}
+
+#[cfg(unix)]
+#[test]
+fn a_replaced_result_file_keeps_its_mode_owner_and_group() {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    let dir = scratch("keep-mode");
+    let out = dir.join("result.json");
+    std::fs::write(&out, "old").unwrap();
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+    // another owner, where this process may give the file away (as root, e.g. in CI)
+    let other = std::os::unix::fs::chown(&out, Some(4242), Some(4343)).is_ok();
+    let before = std::fs::metadata(&out).unwrap();
+    let o = ascent(&[
+        "solve",
+        problem().to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let after = std::fs::metadata(&out).unwrap();
+    assert!(std::fs::read_to_string(&out).unwrap().contains("Converged"));
+    assert_eq!(after.mode() & 0o7777, 0o640);
+    assert_eq!((after.uid(), after.gid()), (before.uid(), before.gid()));
+    if other {
+        assert_eq!((after.uid(), after.gid()), (4242, 4343));
+    }
 }
 
 #[test]

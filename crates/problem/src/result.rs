@@ -237,8 +237,12 @@ impl ResultFile {
 }
 
 /// Writes `contents` to `path` atomically: a temporary file in the same directory, synced,
-/// then renamed over `path`. A crash leaves either the old file or the new one.
+/// then renamed over `path`. A crash leaves either the old file or the new one. An existing
+/// file keeps its permissions and (on Unix) its owner and group; where the owner cannot be
+/// kept (another user's file, no privilege to give it back), the file is rewritten in place
+/// instead, which keeps them but is not atomic.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let existing = std::fs::metadata(path).ok().filter(|m| m.is_file());
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
@@ -252,12 +256,61 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
         let mut f = std::fs::File::create(&temp)?;
         f.write_all(contents)?;
         f.sync_all()?;
+        if let Some(meta) = &existing {
+            if !keep_owner(&temp, meta) {
+                std::fs::remove_file(&temp)?;
+                return rewrite_in_place(path, meta, contents);
+            }
+            std::fs::set_permissions(&temp, meta.permissions())?;
+        }
         std::fs::rename(&temp, path)
     })();
     if outcome.is_err() {
         let _ = std::fs::remove_file(&temp);
     }
     outcome
+}
+
+/// Gives `temp` the owner and group of `meta`; false if that is not allowed.
+#[cfg(unix)]
+fn keep_owner(temp: &Path, meta: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(mine) = std::fs::metadata(temp) else {
+        return false;
+    };
+    if mine.uid() == meta.uid() && mine.gid() == meta.gid() {
+        return true;
+    }
+    std::os::unix::fs::chown(temp, Some(meta.uid()), Some(meta.gid())).is_ok()
+}
+
+#[cfg(not(unix))]
+fn keep_owner(_temp: &Path, _meta: &std::fs::Metadata) -> bool {
+    true
+}
+
+/// Overwrites `path` in place (its owner, group and permissions stay); a read-only file is
+/// made writable for the write and read-only again after it.
+fn rewrite_in_place(path: &Path, meta: &std::fs::Metadata, contents: &[u8]) -> std::io::Result<()> {
+    let permissions = meta.permissions();
+    if permissions.readonly() {
+        let mut writable = permissions.clone();
+        #[allow(clippy::permissions_set_readonly_false)]
+        writable.set_readonly(false);
+        std::fs::set_permissions(path, writable)?;
+    }
+    let written = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .truncate(true)
+            .open(path)?;
+        f.write_all(contents)?;
+        f.sync_all()
+    })();
+    if permissions.readonly() {
+        std::fs::set_permissions(path, permissions)?;
+    }
+    written
 }
 
 /// Serializes `result` (pretty JSON) and writes it atomically to `path`.

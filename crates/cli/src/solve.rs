@@ -151,6 +151,23 @@ pub fn run(
         eprintln!("error: {e}");
         return OUTPUT_ERROR;
     }
+    if compiled.options.sqp.verbosity >= 1 {
+        let t = &compiled.options.transcription;
+        let sign = match compiled.sense {
+            ascent_problem::Sense::Minimize => "",
+            ascent_problem::Sense::Maximize => "-",
+        };
+        eprintln!(
+            "problem {} ({}): {} the objective; {} intervals, {:?} controls, {:?}; the log's objective column is {sign}objective / {:e}",
+            compiled.name,
+            path.display(),
+            compiled.sense.as_str(),
+            t.intervals,
+            t.controls,
+            t.integrator,
+            compiled.problem.scaling.objective
+        );
+    }
     let mut stderr = std::io::stderr();
     let solution = match solve(
         &compiled.problem,

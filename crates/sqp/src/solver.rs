@@ -171,6 +171,41 @@ struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
+    /// The lines before the iteration log: the NLP's size, the tolerances and a legend of
+    /// the columns and info letters.
+    fn log_preamble(&self) -> Vec<String> {
+        let st = self.st;
+        let o = self.opt;
+        let equalities = st
+            .constraint_lower
+            .iter()
+            .zip(&st.constraint_upper)
+            .filter(|(l, u)| l == u)
+            .count();
+        vec![
+            format!(
+                "NLP: {} variables, {} constraints ({} equalities), Jacobian {} nonzeros, Hessian {} nonzeros (upper triangle)",
+                st.variables,
+                st.constraint_lower.len(),
+                equalities,
+                st.jacobian_pattern.len(),
+                st.hessian_pattern.len()
+            ),
+            format!(
+                "tolerances: constraint violation {:.1e}, stationarity {:.1e}, complementarity {:.1e}; acceptable {:.1e}, {:.1e}, {:.1e} for {} iterates; at most {} iterations",
+                o.primal_tolerance,
+                o.stationarity_tolerance,
+                o.complementarity_tolerance,
+                o.acceptable_primal_tolerance,
+                o.acceptable_stationarity_tolerance,
+                o.acceptable_complementarity_tolerance,
+                o.acceptable_iterations,
+                o.max_iterations
+            ),
+            "columns: objective of the NLP as minimized (scaled), inf_pr constraint violation, inf_du stationarity, compl complementarity, alpha step length, penalty l1 merit penalty, qp_it QP iterations, regul Hessian regularization; info: s second-order correction, e elastic QP, a QP on the predicted active set, x Lagrangian Hessian, c speculative QP".to_string(),
+        ]
+    }
+
     fn new(
         st: &'a NlpStructure,
         opt: &'a SqpOptions,
@@ -669,6 +704,11 @@ impl<'a> Run<'a> {
             constraints: vec![f64::NAN; m],
         };
 
+        if self.log.enabled(1) {
+            for line in self.log_preamble() {
+                self.log.line(1, &line);
+            }
+        }
         self.log.line(1, HEADER);
         let t = Instant::now();
         let first = self.evaluate(&x);

@@ -382,7 +382,17 @@ fn log_goes_to_the_sink_and_results_are_deterministic() {
     let (a, log) = run(1);
     let (b, silent) = run(0);
     assert!(silent.is_empty());
-    assert!(log.starts_with("iter    objective"), "{log}");
+    // the preamble: the NLP's size (HS71: 4 variables, 2 constraints, 1 equality) and the
+    // tolerances, then the column header
+    assert!(
+        log.starts_with("NLP: 4 variables, 2 constraints (1 equalities)"),
+        "{log}"
+    );
+    assert!(
+        log.contains("tolerances: constraint violation 1.0e-8"),
+        "{log}"
+    );
+    assert!(log.contains("\niter    objective"), "{log}");
     assert_eq!(
         log.lines()
             .filter(|l| l.trim_start().starts_with(char::is_numeric))

@@ -3,9 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use ascent_problem::{
-    compile_problem, parse_problem_file, write_result, CompiledProblem, InputError, ResultFile,
-};
+use ascent_problem::{load_problem_edited, write_result, CompiledProblem, ResultFile};
 use ascent_shooting::solve;
 use clap::Args;
 
@@ -77,47 +75,40 @@ impl Overrides {
 
 /// Reads, parses, applies the command-line overrides to and compiles a problem file.
 fn load_with_overrides(path: &Path, o: &Overrides) -> Result<CompiledProblem, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read the problem file: {e}", path.display()))?;
-    let in_file = |e: InputError| format!("{}: {e}", path.display());
-    let mut file = parse_problem_file(&text).map_err(in_file)?;
-    if let Some(n) = o.intervals {
-        file.transcription.intervals = n as usize;
-    }
-    if let Some(n) = o.max_iterations {
-        file.solver.max_iterations = n as usize;
-    }
-    if let Some(t) = o.tolerance {
-        file.solver.tolerance = t;
-    }
-    if let Some(v) = o.verbosity() {
-        file.solver.verbosity = v;
-    }
-    if let Some(g) = &o.guess {
-        let absolute = std::fs::canonicalize(g).map_err(|e| {
+    let guess = match &o.guess {
+        Some(g) => Some(std::fs::canonicalize(g).map_err(|e| {
             format!(
                 "--guess {}: cannot read the result file ({e}); give a result file written by `ascent solve`",
                 g.display()
             )
-        })?;
-        file.guess.method = ascent_problem::GuessMethod::Result;
-        file.guess.file = Some(absolute.display().to_string());
-    }
-    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut compiled = compile_problem(&file, &base).map_err(|e| {
+        })?),
+        None => None,
+    };
+    load_problem_edited(path, |file| {
+        if let Some(n) = o.intervals {
+            file.transcription.intervals = n as usize;
+        }
+        if let Some(n) = o.max_iterations {
+            file.solver.max_iterations = n as usize;
+        }
+        if let Some(t) = o.tolerance {
+            file.solver.tolerance = t;
+        }
+        if let Some(v) = o.verbosity() {
+            file.solver.verbosity = v;
+        }
+        if let Some(absolute) = &guess {
+            file.guess.method = ascent_problem::GuessMethod::Result;
+            file.guess.file = Some(absolute.display().to_string());
+        }
+    })
+    .map_err(|e| {
         let text = format!("{}: {e}", path.display());
         match (o.guess.as_ref(), e.path.starts_with("guess")) {
             (Some(g), true) => format!("{text} (the guess given by --guess {})", g.display()),
             _ => text,
         }
-    })?;
-    if compiled.name.is_empty() {
-        compiled.name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-    }
-    Ok(compiled)
+    })
 }
 
 /// Solves the problem file with the command-line overrides; returns the exit code.

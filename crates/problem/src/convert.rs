@@ -176,9 +176,19 @@ pub fn parse_problem_file(text: &str) -> Result<ProblemFile, InputError> {
 /// Reads, parses and compiles a problem file (relative paths inside it are relative to
 /// its directory). The error does not repeat the file's path: the caller names it.
 pub fn load_problem(path: &Path) -> Result<CompiledProblem, InputError> {
+    load_problem_edited(path, |_| {})
+}
+
+/// [`load_problem`] with `edit` applied to the parsed file before it is compiled (so that
+/// every check of the file applies to the edit too; `ascent solve`'s command-line overrides).
+pub fn load_problem_edited(
+    path: &Path,
+    edit: impl FnOnce(&mut ProblemFile),
+) -> Result<CompiledProblem, InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::new("", format!("cannot read the problem file: {e}")))?;
-    let file = parse_problem_file(&text)?;
+    let mut file = parse_problem_file(&text)?;
+    edit(&mut file);
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut compiled = compile_problem(&file, &base)?;
     if compiled.name.is_empty() {

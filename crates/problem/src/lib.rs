@@ -22,7 +22,9 @@ pub mod table;
 pub mod tape;
 mod user_model;
 
-pub use convert::{compile_problem, load_problem, parse_problem_file, CompiledProblem, Sense};
+pub use convert::{
+    compile_problem, load_problem, load_problem_edited, parse_problem_file, CompiledProblem, Sense,
+};
 pub use error::InputError;
 pub use format::{GuessMethod, ProblemFile};
 pub use non_smooth::{non_smooth_terms, NonSmoothTerm};

@@ -7,60 +7,15 @@
 use std::path::{Path, PathBuf};
 
 use ascent_energy_state::{
-    energy_state_analysis, time_scale_table_text, write_plots, EnergyStateOptions, Mission,
+    analysis_from_file, energy_state_analysis, time_scale_table_text, write_plots,
+    EnergyStateOptions, Mission,
 };
 use ascent_vehicle::VehicleParameters;
-use serde::Deserialize;
 
 use crate::exit_code;
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EnergyStateFile {
-    vehicle: serde_json::Value,
-    #[serde(default)]
-    mission: Mission,
-    #[serde(default)]
-    options: EnergyStateOptions,
-}
-
 fn load(problem: &Path) -> Result<(VehicleParameters, Mission, EnergyStateOptions), String> {
-    let text = std::fs::read_to_string(problem)
-        .map_err(|e| format!("cannot read {}: {e}", problem.display()))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let file: EnergyStateFile = serde_json::from_str(text).map_err(|e| {
-        let looks_like_a_problem = serde_json::from_str::<serde_json::Value>(text)
-            .ok()
-            .is_some_and(|v| v.get("model").is_some());
-        if looks_like_a_problem {
-            format!(
-                "{}: this is an optimal control problem file (it has \"model\"); `ascent energy-state` reads an analysis file {{\"vehicle\", \"mission\", \"options\"}} (docs/cli.md); solve this one with `ascent solve {}`",
-                problem.display(),
-                problem.display()
-            )
-        } else {
-            format!("{}: {e}", problem.display())
-        }
-    })?;
-    let vehicle = match &file.vehicle {
-        serde_json::Value::String(path) => {
-            let base = problem.parent().unwrap_or(Path::new("."));
-            VehicleParameters::from_json_file(base.join(path))
-                .map_err(|e| format!("vehicle: {e}"))?
-        }
-        value @ serde_json::Value::Object(_) => {
-            let v: VehicleParameters =
-                serde_json::from_value(value.clone()).map_err(|e| format!("vehicle: {e}"))?;
-            v.validate().map_err(|e| format!("vehicle: {e}"))?;
-            v
-        }
-        _ => {
-            return Err(
-                "vehicle: give a parameter file path (string) or the parameters (object)".into(),
-            )
-        }
-    };
-    Ok((vehicle, file.mission, file.options))
+    analysis_from_file(problem).map_err(|e| format!("{}: {e}", problem.display()))
 }
 
 pub fn run(problem: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u8 {

@@ -13,6 +13,9 @@ pub const BAD_INPUT: u8 = 2;
 /// met its tolerance; the last mesh converged and its result was written.
 pub const REFINEMENT_INCOMPLETE: u8 = 11;
 
+/// A sweep finished with some cases not converged (each has its result and summary row).
+pub const SOME_CASES_FAILED: u8 = 12;
+
 /// The solve was interrupted (SIGINT or SIGTERM); its result was written.
 pub const INTERRUPTED: u8 = 10;
 

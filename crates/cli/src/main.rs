@@ -11,6 +11,7 @@ mod exit_code;
 mod output_paths;
 mod plots;
 mod solve;
+mod sweep;
 mod vehicle;
 
 use std::path::PathBuf;
@@ -43,6 +44,25 @@ enum Command {
         plots: Option<PathBuf>,
         #[command(flatten)]
         overrides: solve::Overrides,
+    },
+    /// Solve every case of a sweep file (a base problem and overrides by JSON Pointer) on
+    /// local threads: one result file per case and summary.csv (docs/sweeps.md).
+    Sweep {
+        /// The sweep file.
+        sweep: PathBuf,
+        /// Cases solved at once, each on one thread (default: the available cores).
+        #[arg(long, short, value_parser = clap::value_parser!(u32).range(1..))]
+        jobs: Option<u32>,
+        /// Output folder (default: <sweep stem>.sweep; created if missing).
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+        /// Solve only the K-th of M parts (e.g. 3/8, for job arrays); the shards' result
+        /// files together are the whole sweep's.
+        #[arg(long, value_name = "K/M")]
+        shard: Option<String>,
+        /// No line per case.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Validate a problem file and print its dimensions.
     Check {
@@ -179,6 +199,20 @@ fn main() -> ExitCode {
             overrides,
         } => solve::run(&problem, output, plots, &overrides),
         Command::Check { problem } => check::run(&problem),
+        Command::Sweep {
+            sweep,
+            jobs,
+            out,
+            shard,
+            quiet,
+        } => {
+            let jobs = jobs.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                |j| j as usize,
+            );
+            let out = out.unwrap_or_else(|| sweep::default_out(&sweep));
+            sweep::run(&sweep, jobs, &out, shard.as_deref(), quiet)
+        }
         Command::Compare {
             problems,
             problem_dir,

@@ -1,9 +1,10 @@
 //! `ascent solve PROBLEM.json [-o RESULT.json] [--plots DIR]`.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use ascent_problem::{load_problem_edited, write_result, CompiledProblem, ResultFile};
+use ascent_problem::{
+    load_problem_edited, write_result, CompiledProblem, ResultFile, SolveOverrides,
+};
 use ascent_shooting::solve;
 use clap::Args;
 
@@ -48,30 +49,6 @@ fn positive_number(s: &str) -> Result<f64, String> {
 }
 
 impl Overrides {
-    /// The overrides as option name -> value text, as recorded in the result file.
-    fn recorded(&self) -> BTreeMap<String, String> {
-        let mut m = BTreeMap::new();
-        if let Some(n) = self.intervals {
-            m.insert("intervals".into(), n.to_string());
-        }
-        if let Some(n) = self.max_iterations {
-            m.insert("max-iterations".into(), n.to_string());
-        }
-        if let Some(t) = self.refine {
-            m.insert("refine".into(), format!("{t:e}"));
-        }
-        if let Some(t) = self.tolerance {
-            m.insert("tolerance".into(), format!("{t:e}"));
-        }
-        if let Some(g) = &self.guess {
-            m.insert("guess".into(), g.display().to_string());
-        }
-        if let Some(v) = self.verbosity() {
-            m.insert("verbosity".into(), v.to_string());
-        }
-        m
-    }
-
     fn verbosity(&self) -> Option<u8> {
         if self.quiet {
             Some(0)
@@ -79,51 +56,34 @@ impl Overrides {
             self.verbosity
         }
     }
+
+    /// The command-line overrides as the library's (the guess file made absolute).
+    fn to_solve_overrides(&self) -> Result<SolveOverrides, String> {
+        let guess_file = match &self.guess {
+            Some(g) => Some(std::fs::canonicalize(g).map_err(|e| {
+                format!(
+                    "--guess {}: cannot read the result file ({e}); give a result file written by `ascent solve`",
+                    g.display()
+                )
+            })?),
+            None => None,
+        };
+        Ok(SolveOverrides {
+            intervals: self.intervals.map(|n| n as usize),
+            refine: self.refine,
+            max_iterations: self.max_iterations.map(|n| n as usize),
+            tolerance: self.tolerance,
+            verbosity: self.verbosity(),
+            guess_file,
+            guess_result: None,
+        })
+    }
 }
 
 /// Reads, parses, applies the command-line overrides to and compiles a problem file.
 fn load_with_overrides(path: &Path, o: &Overrides) -> Result<CompiledProblem, String> {
-    let guess = match &o.guess {
-        Some(g) => Some(std::fs::canonicalize(g).map_err(|e| {
-            format!(
-                "--guess {}: cannot read the result file ({e}); give a result file written by `ascent solve`",
-                g.display()
-            )
-        })?),
-        None => None,
-    };
-    load_problem_edited(path, |file| {
-        if let Some(n) = o.intervals {
-            file.transcription.intervals = n as usize;
-            // a grid of the file's intervals does not fit: the given N is uniform
-            file.transcription.grid.clear();
-        }
-        if let Some(t) = o.refine {
-            let intervals = file.transcription.intervals;
-            let r = file.transcription.refinement.get_or_insert(
-                ascent_problem::format::RefinementSpec {
-                    tolerance: t,
-                    max_intervals: 2000.max(intervals),
-                    max_meshes: 10,
-                },
-            );
-            r.tolerance = t;
-        }
-        if let Some(n) = o.max_iterations {
-            file.solver.max_iterations = n as usize;
-        }
-        if let Some(t) = o.tolerance {
-            file.solver.tolerance = t;
-        }
-        if let Some(v) = o.verbosity() {
-            file.solver.verbosity = v;
-        }
-        if let Some(absolute) = &guess {
-            file.guess.method = ascent_problem::GuessMethod::Result;
-            file.guess.file = Some(absolute.display().to_string());
-        }
-    })
-    .map_err(|e| {
+    let overrides = o.to_solve_overrides()?;
+    load_problem_edited(path, |file| overrides.apply(file)).map_err(|e| {
         let text = format!("{}: {e}", path.display());
         match (o.guess.as_ref(), e.path.starts_with("guess")) {
             (Some(g), true) => format!("{text} (the guess given by --guess {})", g.display()),
@@ -194,7 +154,16 @@ pub fn run(
         }
     };
     let mut result = ResultFile::new(&compiled, &solution);
-    result.overrides = overrides.recorded();
+    result.overrides = overrides
+        .to_solve_overrides()
+        .map(|o| o.recorded())
+        .unwrap_or_default();
+    if let Some(g) = &overrides.guess {
+        // as given on the command line, not made absolute
+        result
+            .overrides
+            .insert("guess".into(), g.display().to_string());
+    }
     let mut code = of_status(solution.status);
     if let Some(r) = &solution.refinement {
         if code == crate::exit_code::SUCCESS && !r.tolerance_met {

@@ -9,6 +9,7 @@
 //! Units: ft, lb, s, rad. Equations and algorithms: docs/energy-state.md.
 
 mod analysis;
+mod analysis_file;
 mod analytic;
 mod envelope;
 mod equilibrium;
@@ -26,6 +27,7 @@ mod time_scale;
 pub use analysis::{
     analyze, energy_state_analysis, time_scale_table_text, EnergyStateResult, OutcomeComparison,
 };
+pub use analysis_file::{analysis_from_file, analysis_from_value, AnalysisInput};
 pub use analytic::AnalyticVehicle;
 pub use envelope::{contour_segments, flight_envelope, CellStatus, EnvelopeCell, EnvelopeGrid};
 pub use equilibrium::{

@@ -173,6 +173,47 @@ pub fn parse_problem_file(text: &str) -> Result<ProblemFile, InputError> {
     Ok(file)
 }
 
+/// [`parse_problem_file`] for a problem already parsed as JSON (a Python dict, a sweep case).
+pub fn parse_problem_value(value: serde_json::Value) -> Result<ProblemFile, InputError> {
+    if let serde_json::Value::Object(top) = &value {
+        if !top.contains_key("model")
+            && (top.contains_key("mission") || top.contains_key("vehicle"))
+        {
+            return Err(InputError::new(
+                "",
+                "this is an energy-state analysis (it has \"vehicle\"/\"mission\" and no \"model\"); run it with `ascent energy-state FILE` or `ascent.energy_state` (docs/cli.md)",
+            ));
+        }
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let mut message = e.into_inner().to_string();
+        if message.starts_with("unknown field") {
+            message.push_str("; remove the key or correct its spelling");
+        } else if message.starts_with("missing field") {
+            message.push_str("; add it (see docs/problem-format.md)");
+        }
+        InputError::new(if path == "." { String::new() } else { path }, message)
+    })
+}
+
+/// [`load_problem_edited`] for a problem given as JSON: relative paths inside it are
+/// relative to `base`; `name` is the problem's name when it has none.
+pub fn load_problem_value(
+    value: serde_json::Value,
+    base: &Path,
+    name: &str,
+    edit: impl FnOnce(&mut ProblemFile),
+) -> Result<CompiledProblem, InputError> {
+    let mut file = parse_problem_value(value)?;
+    edit(&mut file);
+    let mut compiled = compile_problem(&file, base)?;
+    if compiled.name.is_empty() {
+        compiled.name = name.to_string();
+    }
+    Ok(compiled)
+}
+
 /// Reads, parses and compiles a problem file (relative paths inside it are relative to
 /// its directory). The error does not repeat the file's path: the caller names it.
 pub fn load_problem(path: &Path) -> Result<CompiledProblem, InputError> {
@@ -1252,19 +1293,44 @@ fn initial_guess(
             })
         }
         GuessMethod::Result => {
-            let Some(file) = &g.file else {
-                return Err(InputError::new("guess.file", "is needed by the result method: give the path of a result file written by `ascent solve`"));
+            let (r, field): (ResultTrajectory, &str) = match (&g.file, &g.result) {
+                (Some(_), Some(_)) => {
+                    return Err(InputError::new(
+                        "guess.result",
+                        "is given together with guess.file; keep one of them",
+                    ))
+                }
+                (None, None) => {
+                    return Err(InputError::new("guess.file", "is needed by the result method: give the path of a result file written by `ascent solve` (or the result itself as guess.result)"));
+                }
+                (None, Some(value)) => (
+                    serde_json::from_value(value.clone()).map_err(|e| {
+                        InputError::new(
+                            "guess.result",
+                            format!("is not a usable result: {e}; give the content of a result file written by `ascent solve`"),
+                        )
+                    })?,
+                    "guess.result",
+                ),
+                (Some(file), None) => {
+                    let path: PathBuf = base.join(file);
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        InputError::new(
+                            "guess.file",
+                            format!("cannot read {}: {e}", path.display()),
+                        )
+                    })?;
+                    (
+                        serde_json::from_str(&text).map_err(|e| {
+                            InputError::new(
+                                "guess.file",
+                                format!("{} is not a usable result file: {e}", path.display()),
+                            )
+                        })?,
+                        "guess.file",
+                    )
+                }
             };
-            let path: PathBuf = base.join(file);
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                InputError::new("guess.file", format!("cannot read {}: {e}", path.display()))
-            })?;
-            let r: ResultTrajectory = serde_json::from_str(&text).map_err(|e| {
-                InputError::new(
-                    "guess.file",
-                    format!("{} is not a usable result file: {e}", path.display()),
-                )
-            })?;
             let pick = |from: &[NamedUnit],
                         to: &[String],
                         what: &str|
@@ -1272,7 +1338,7 @@ fn initial_guess(
                 to.iter()
                     .map(|n| {
                         from.iter().position(|f| &f.name == n).ok_or_else(|| {
-                            InputError::new("guess.file", format!("the result has no {what} '{n}'; use a result of the same model"))
+                            InputError::new(field, format!("the result has no {what} '{n}'; use a result of the same model"))
                         })
                     })
                     .collect()
@@ -1281,7 +1347,7 @@ fn initial_guess(
             let ci = pick(&r.controls, &names.controls, "control")?;
             let n = r.nodes.times.len();
             if n < 2 || r.nodes.states.len() != n || r.nodes.controls.len() != n {
-                return Err(InputError::new("guess.file", "the result's nodes are incomplete (times, states and controls must have the same length >= 2)"));
+                return Err(InputError::new(field, "the result's nodes are incomplete (times, states and controls must have the same length >= 2)"));
             }
             let parameters = parameter_guess
                 .iter()

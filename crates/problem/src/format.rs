@@ -525,6 +525,10 @@ pub struct GuessSpec {
     pub controls: BTreeMap<String, f64>,
     /// Result file for the `result` method (relative to the problem file).
     pub file: Option<String>,
+    /// The `result` method's result given inline instead of `file`: the content of a result
+    /// file (at least its `states`, `controls`, `nodes` and `static_parameters`), as
+    /// `ascent sweep` and `ascent.bundle` write it so that a problem needs no other file.
+    pub result: Option<serde_json::Value>,
 }
 
 // ------------------------------------------------------------------ custom deserializers

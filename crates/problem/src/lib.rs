@@ -10,24 +10,31 @@
 //!   bounds, scales, options and guess of a [`CompiledProblem`], ready for
 //!   `ascent_shooting::solve`.
 //! - [`ResultFile`] and [`write_result`]: the result JSON, written atomically.
+//! - [`SolveOverrides`]: settings replacing a file's for one solve; [`bundle_problem`]: a
+//!   problem with the files it refers to inlined.
 
+mod bundle;
 pub mod compile;
 mod convert;
 mod error;
 pub mod expression;
 pub mod format;
 mod non_smooth;
+mod overrides;
 mod result;
 pub mod table;
 pub mod tape;
 mod user_model;
 
+pub use bundle::{bundle_problem, bundle_value, guess_part};
 pub use convert::{
-    compile_problem, load_problem, load_problem_edited, parse_problem_file, CompiledProblem, Sense,
+    compile_problem, load_problem, load_problem_edited, load_problem_value, parse_problem_file,
+    parse_problem_value, CompiledProblem, Sense,
 };
 pub use error::InputError;
 pub use format::{GuessMethod, ProblemFile};
 pub use non_smooth::{non_smooth_terms, NonSmoothTerm};
+pub use overrides::SolveOverrides;
 pub use result::{
     write_atomically, write_result, ConstraintViolations, IntervalErrorRow, IterationRow, MeshRow,
     MeshSection, Multipliers, NamedUnit, RefinementRow, ResultFile, TrajectorySamples,

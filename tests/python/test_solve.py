@@ -1,0 +1,183 @@
+"""ascent.solve / check / vehicle / load_result against the CLI and known optima."""
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+import ascent
+from conftest import result_value, run_cli, without_wall_clock
+
+# The brachistochrone's closed-form optimum, tf = sqrt(pi / g) s for x_f = 1 ft
+# (validation/reference/benchmark-optima.md).
+BRACHISTOCHRONE_TF = 0.312480130708665
+# Goddard rocket, maximal final height 1.01283 (COPS 3.0, Dolan, More & Munson 2004).
+GODDARD_HEIGHT = 1.01283
+
+
+@pytest.mark.parametrize(
+    "problem, args",
+    [
+        ("problems/benchmarks/goddard.json", {}),
+        ("problems/benchmarks/brachistochrone.json", {"intervals": 30, "max_iterations": 50}),
+        ("problems/examples/static-parameter.json", {}),
+    ],
+)
+def test_a_python_solve_writes_the_cli_result_bit_for_bit(root, ascent_bin, tmp_path, problem, args):
+    flags = []
+    if "intervals" in args:
+        flags += ["--intervals", args["intervals"]]
+    if "max_iterations" in args:
+        flags += ["--max-iterations", args["max_iterations"]]
+    cli = tmp_path / "cli.json"
+    p = run_cli(ascent_bin, "solve", problem, "-o", cli, *flags)
+    assert p.returncode == 0, p.stderr
+    r = ascent.solve(root / problem, **args)
+    py = tmp_path / "py.json"
+    r.save(py)
+    assert without_wall_clock(py.read_text()) == without_wall_clock(cli.read_text())
+    assert without_wall_clock(r.to_json()) == without_wall_clock(cli.read_text())
+
+
+def test_the_result_holds_numpy_arrays_by_name_with_units(root):
+    r = ascent.solve(str(root / "problems/benchmarks/brachistochrone.json"))
+    assert r.converged and r.status == "Converged"
+    assert abs(r.objective / BRACHISTOCHRONE_TF - 1) < 1e-3
+    assert r.final_time == r.objective
+    assert r.times.shape == (51,) and r.states["x"].shape == (51,)
+    assert set(r.states) == {"x", "y", "v"} and set(r.controls) == {"theta"}
+    assert r.units == {"x": "ft", "y": "ft", "v": "ft/s", "theta": "rad"}
+    assert r.times[0] == 0 and r.times[-1] == r.final_time
+    # boundary values: start at rest at the origin, end at x = 1 ft
+    assert r.states["x"][0] == 0 and abs(r.states["x"][-1] - 1) < 1e-8
+    # energy: v^2 = 2 g y along the whole dense trajectory (the dynamics' first integral)
+    d = r.dense
+    assert d.times.size > r.times.size
+    assert np.max(np.abs(d.states["v"] ** 2 - 2 * 32.174 * d.states["y"])) < 1e-6
+    assert r.to_dict()["nodes"]["times"] == list(r.times)
+
+
+def test_a_dict_or_json_text_solves_like_the_file(root):
+    path = root / "problems/benchmarks/goddard.json"
+    data = json.loads(path.read_text())
+    from_file = ascent.solve(path)
+    from_dict = ascent.solve(data)
+    from_text = ascent.solve(json.dumps(data))
+    assert abs(from_file.objective / GODDARD_HEIGHT - 1) < 1e-4
+    for r in (from_dict, from_text):
+        a, b = r.to_dict(), from_file.to_dict()
+        a.pop("solve_seconds"), b.pop("solve_seconds")
+        assert a == b
+
+
+def test_a_solve_that_does_not_converge_returns_its_result(root, ascent_bin, tmp_path):
+    r = ascent.solve(root / "problems/benchmarks/goddard.json", max_iterations=2)
+    assert r.converged is False and r.status == "MaxIterations" and r.iterations == 2
+    cli = tmp_path / "cli.json"
+    p = run_cli(ascent_bin, "solve", "problems/benchmarks/goddard.json", "-o", cli, "--max-iterations", 2)
+    assert p.returncode != 0
+    assert result_value(cli)["status"] == "MaxIterations"
+    py = r.to_dict()
+    py.pop("solve_seconds")
+    assert py == result_value(cli)
+
+
+def test_a_warm_start_from_a_result_matches_the_cli_guess(root, ascent_bin, tmp_path):
+    problem = root / "problems/benchmarks/brachistochrone.json"
+    coarse = ascent.solve(problem, intervals=20)
+    coarse.save(tmp_path / "coarse.json")
+    fine = ascent.solve(problem, intervals=80, guess=coarse)
+    fine_from_file = ascent.solve(problem, intervals=80, guess=tmp_path / "coarse.json")
+    cli = tmp_path / "fine.json"
+    p = run_cli(ascent_bin, "solve", problem, "-o", cli, "--intervals", 80, "--guess", tmp_path / "coarse.json")
+    assert p.returncode == 0, p.stderr
+    expected = result_value(cli)
+    got = fine_from_file.to_dict()
+    got.pop("solve_seconds")
+    assert got == expected
+    assert fine.converged and fine.iterations < ascent.solve(problem, intervals=80).iterations
+    # refining the grid moves the optimum toward the closed form
+    assert abs(fine.objective - BRACHISTOCHRONE_TF) < abs(coarse.objective - BRACHISTOCHRONE_TF)
+
+
+def _cli_error(ascent_bin, tmp_path, problem: dict) -> str:
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(problem))
+    p = run_cli(ascent_bin, "check", path)
+    assert p.returncode == 2
+    return p.stderr
+
+
+def _without_location(text: str) -> str:
+    """A file's parse errors also name the line and column, which a dict does not have."""
+    return re.sub(r" at line \d+ column \d+", "", text)
+
+
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (lambda p: p["model"]["dynamics"].update(v="g * cos(thetta)"), "model.dynamics.v"),
+        (lambda p: p["final"].update(z=1), "final.z"),
+        (lambda p: p["transcription"].update(intervals=0), "transcription.intervals"),
+        (lambda p: p["model"]["states"][0].pop("name"), "model.states[0]"),
+    ],
+)
+def test_bad_input_raises_problem_error_with_the_field_and_the_cli_message(root, ascent_bin, tmp_path, edit, field):
+    problem = json.loads((root / "problems/benchmarks/brachistochrone.json").read_text())
+    edit(problem)
+    with pytest.raises(ascent.ProblemError) as e:
+        ascent.check(problem)
+    assert e.value.path.startswith(field), (e.value.path, str(e.value))
+    assert e.value.message and e.value.message in _without_location(_cli_error(ascent_bin, tmp_path, problem))
+    with pytest.raises(ascent.ProblemError) as e2:
+        ascent.solve(problem)
+    assert str(e2.value) == str(e.value)
+    path = tmp_path / "bad.json"
+    with pytest.raises(ascent.ProblemError) as e3:
+        ascent.solve(path)
+    assert e3.value.file == str(path) and str(e3.value) in _cli_error(ascent_bin, tmp_path, problem)
+
+
+def test_bad_arguments_and_files_raise_clear_errors(root, tmp_path):
+    with pytest.raises(ascent.ProblemError, match="cannot read the problem file"):
+        ascent.solve(tmp_path / "missing.json")
+    with pytest.raises(ValueError, match="intervals must be a positive integer"):
+        ascent.solve(root / "problems/benchmarks/goddard.json", intervals=0)
+    with pytest.raises(TypeError, match="problem must be"):
+        ascent.solve(42)
+    (tmp_path / "not-a-result.json").write_text('{"status": 1}')
+    with pytest.raises(ascent.ProblemError, match="not a result file"):
+        ascent.load_result(tmp_path / "not-a-result.json")
+    with pytest.raises(ascent.ProblemError, match="guess"):
+        ascent.solve(root / "problems/benchmarks/goddard.json", guess=tmp_path / "not-a-result.json")
+
+
+def test_load_result_reads_what_the_cli_writes(root, ascent_bin, tmp_path):
+    cli = tmp_path / "r.json"
+    assert run_cli(ascent_bin, "solve", "problems/benchmarks/brachistochrone.json", "-o", cli).returncode == 0
+    r = ascent.load_result(cli)
+    assert r.path == str(cli) and r.status == "Converged"
+    assert list(r.times) == json.loads(cli.read_text())["nodes"]["times"]
+    r.save(tmp_path / "again.json")
+    assert (tmp_path / "again.json").read_text() == cli.read_text()
+
+
+def test_check_reports_the_nlp_size_the_cli_reports(root, ascent_bin):
+    c = ascent.check(root / "problems/benchmarks/brachistochrone.json")
+    assert [s["name"] for s in c["states"]] == ["x", "y", "v"]
+    assert c["intervals"] == 50 and c["sense"] == "minimize"
+    out = run_cli(ascent_bin, "check", "problems/benchmarks/brachistochrone.json").stdout
+    assert f"{c['variables']} variables" in out and f"{c['constraints']} constraints" in out
+
+
+def test_vehicle_matches_the_cli_and_its_own_balance(ascent_bin):
+    v = ascent.vehicle(h=60000, V=10000, alpha=0.02, phi=1)
+    p = run_cli(ascent_bin, "vehicle", "--h", 60000, "--v", 10000, "--alpha", 0.02, "--phi", 1)
+    assert p.returncode == 0, p.stderr
+    assert v == json.loads(p.stdout)
+    # the fuel flow and Isp are consistent: Isp = installed thrust / fuel flow (s)
+    assert math.isclose(v["isp_s"], v["thrust_installed_lb"] / v["fuel_flow_lb_per_s"], rel_tol=1e-12)
+    with pytest.raises(ascent.ProblemError):
+        ascent.vehicle(h=60000, V=10000, alpha=0.02, phi=1, parameters={"no_such_parameter": 1})

@@ -575,6 +575,18 @@ fn report_markdown(
             relative_path(report_file, file)
         );
     }
+    // the sweep study (validation/sweeps/study.py) writes its section next to the report
+    let study = report_file
+        .parent()
+        .map(|d| d.join("sweeps").join("study.md"))
+        .and_then(|p| std::fs::read_to_string(p).ok());
+    if let Some(study) = study {
+        let _ = writeln!(
+            r,
+            "## Over engine sizes and missions: where the energy-state method holds\n\n{}\n",
+            study.trim_end()
+        );
+    }
     let _ = writeln!(r, "## Why the numbers differ from the paper\n");
     let _ = writeln!(r, "The paper's vehicle data (its Ref. 6) is not public; this vehicle is the project's own model of the same class (docs/vehicle-model.md), calibrated to what the paper states (300,000 lb, 150 ft, propulsive coefficients, Isp levels, about 5 g at the start, the envelope points). The absolute fuel and time therefore differ; what is compared is the agreement between the two methods and the qualitative shape of the trajectories. The differences per problem are in the tables above, with signs.\n");
     let _ = writeln!(r, "Measured reasons:\n");

@@ -181,3 +181,30 @@ def test_vehicle_matches_the_cli_and_its_own_balance(ascent_bin):
     assert math.isclose(v["isp_s"], v["thrust_installed_lb"] / v["fuel_flow_lb_per_s"], rel_tol=1e-12)
     with pytest.raises(ascent.ProblemError):
         ascent.vehicle(h=60000, V=10000, alpha=0.02, phi=1, parameters={"no_such_parameter": 1})
+
+
+def test_an_evaluation_error_names_its_expression_and_loads_back(tmp_path):
+    # sqrt(x - 2) at the guess x = 1: the solve stops at the starting point, says which
+    # expression at which point, and its result (null where nothing was evaluated) loads back
+    problem = {
+        "model": {
+            "states": [{"name": "x", "unit": "1"}],
+            "controls": [{"name": "u", "unit": "1"}],
+            "definitions": [{"name": "r", "expr": "sqrt(x - 2)"}],
+            "dynamics": {"x": "u + r"},
+        },
+        "initial": {"x": 1},
+        "final": {"x": 2},
+        "final_time": 1,
+        "objective": {"minimize": "integral(u^2)"},
+        "transcription": {"intervals": 5},
+    }
+    r = ascent.solve(problem)
+    assert r.converged is False and r.status == "EvaluationError"
+    assert "model.dynamics.x = NaN" in r.message
+    assert "model.definitions[0] 'r' = NaN" in r.message
+    assert "t = 0, x = 1" in r.message
+    assert r.to_dict()["violations"]["max_continuity_defect"] is None
+    r.save(tmp_path / "failed.json")
+    back = ascent.load_result(tmp_path / "failed.json")
+    assert back.status == "EvaluationError" and back.message == r.message

@@ -6,7 +6,7 @@ use ascent_problem::{load_problem, non_smooth_terms, parse_problem_file};
 use ascent_shooting::{describe_guess, FinalTime, OcpModel, Transcription};
 use ascent_sqp::Globalization;
 
-use crate::exit_code::{BAD_INPUT, SUCCESS};
+use crate::exit_code::{BAD_INPUT, EVALUATION_ERROR, SUCCESS};
 
 /// Runs the check; prints the dimensions on stdout, or one error on stderr.
 pub fn run(path: &Path) -> u8 {
@@ -102,7 +102,7 @@ pub fn run(path: &Path) -> u8 {
         t.clone(),
     );
     match transcription {
-        Ok(tr) => {
+        Ok(mut tr) => {
             let st = tr.structure();
             println!(
                 "  NLP: {} variables (node states, controls, per-node copies of the static \
@@ -110,6 +110,24 @@ pub fn run(path: &Path) -> u8 {
                 st.variables,
                 st.constraints()
             );
+            // the model, constraints and objective at the guess, before any solve
+            let nodes = match tr.guess_nodes(&p.guess) {
+                Ok(nodes) => nodes,
+                Err(m) => {
+                    eprintln!("error: {}: guess: {m}", path.display());
+                    return BAD_INPUT;
+                }
+            };
+            if let Some(m) = tr.evaluate_at(&nodes) {
+                eprintln!(
+                    "error: {}: at the initial guess: {m}; the solve would stop there \
+                     (status EvaluationError, exit code {EVALUATION_ERROR}): change the \
+                     expression or the guess",
+                    path.display()
+                );
+                return EVALUATION_ERROR;
+            }
+            println!("  at the guess: the model, constraints and objective are finite");
         }
         Err(e) => {
             eprintln!("error: {}: {e}", path.display());

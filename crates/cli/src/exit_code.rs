@@ -9,6 +9,10 @@ pub const OUTPUT_ERROR: u8 = 1;
 /// Bad input: the problem file is invalid (one error message on stderr).
 pub const BAD_INPUT: u8 = 2;
 
+/// A model, constraint or objective value is not finite (a solve at the starting point,
+/// `check` at the guess).
+pub const EVALUATION_ERROR: u8 = 8;
+
 /// Mesh refinement stopped at its limits (max_meshes, max_intervals) before every interval
 /// met its tolerance; the last mesh converged and its result was written.
 pub const REFINEMENT_INCOMPLETE: u8 = 11;
@@ -28,7 +32,7 @@ pub fn of_status(status: SqpStatus) -> u8 {
         SqpStatus::LineSearchFailed => 5,
         SqpStatus::LocallyInfeasible => 6,
         SqpStatus::QpFailed => 7,
-        SqpStatus::EvaluationError => 8,
+        SqpStatus::EvaluationError => EVALUATION_ERROR,
         SqpStatus::Interrupted => INTERRUPTED,
     }
 }

@@ -2,9 +2,12 @@
 //! checked against their published optima (validation/reference/benchmark-optima.md).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
+
+mod common;
+use common::ascent;
 
 fn problem(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -13,16 +16,7 @@ fn problem(name: &str) -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ascent-cli-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ascent(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("run the ascent binary")
+    common::scratch("cli", test)
 }
 
 /// Solves `name`, returns (exit code, result JSON).

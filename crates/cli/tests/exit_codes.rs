@@ -78,7 +78,10 @@ fn a_non_finite_model_value_is_an_evaluation_error_with_exit_code_8() {
     assert_eq!(code, 8);
     assert_eq!(r["status"], "EvaluationError");
     assert!(
-        r["message"].as_str().unwrap().contains("non-finite"),
+        r["message"]
+            .as_str()
+            .unwrap()
+            .contains("model.dynamics.x = NaN at t = 0, x = 1"),
         "{}",
         r["message"]
     );

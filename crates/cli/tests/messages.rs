@@ -2,7 +2,9 @@
 //! wrong command is told which command reads it, a byte-order mark is accepted.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+mod common;
+use common::ascent;
 
 fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -10,17 +12,8 @@ fn repo(path: &str) -> PathBuf {
         .join(path)
 }
 
-fn ascent(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("run the ascent binary")
-}
-
 fn scratch(test: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ascent-messages-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("messages", test)
 }
 
 #[test]

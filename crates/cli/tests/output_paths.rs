@@ -3,24 +3,17 @@
 //! code 1 and a message naming the path, before any solve (no iteration log).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::ascent;
 
 fn problem() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems/benchmarks/brachistochrone.json")
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ascent-out-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ascent(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .unwrap()
+    common::scratch("out", test)
 }
 
 /// Exit code 1, the message names `path` and contains `needle`, and no solve ran.

@@ -7,6 +7,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+mod common;
+
 /// The brachistochrone's published optimum (final time, s; docs/benchmarks, suite.rs).
 const BRACHISTOCHRONE_OPTIMUM: f64 = 0.312480130708665;
 
@@ -15,9 +17,7 @@ fn root() -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ascent-overrides-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("overrides", test)
 }
 
 fn ascent_solve(problem: &str, out: &Path, extra: &[&str]) -> Output {

@@ -6,6 +6,8 @@ use std::process::Command;
 
 use serde_json::Value;
 
+mod common;
+
 fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../problems/examples")
@@ -13,9 +15,7 @@ fn example(name: &str) -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ascent-cli-static-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("cli-static", test)
 }
 
 /// Solves `problem`; returns (exit code, stdout, result JSON if written).
@@ -87,7 +87,7 @@ fn a_guess_outside_the_bounds_is_bad_input() {
         .unwrap()
         .replace("\"guess\": 0 }", "\"guess\": 11 }");
     assert!(text.contains("\"guess\": 11"));
-    let p = scratch("bad").join("problem.json");
+    let p = scratch("bad-problem").join("problem.json");
     std::fs::write(&p, text).unwrap();
     let (code, _, stderr, r) = solve("bad", &p);
     assert_eq!(code, 2);

@@ -8,15 +8,14 @@ use std::process::{Command, Output};
 
 use serde_json::{json, Value};
 
+mod common;
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ascent-sweep-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("sweep", test)
 }
 
 fn ascent_sweep(sweep: &Path, out: &Path, extra: &[&str]) -> Output {

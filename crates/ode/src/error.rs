@@ -48,20 +48,27 @@ impl IntegrationError {
     }
 }
 
-impl fmt::Display for IntegrationError {
+impl fmt::Display for IntegrationErrorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.kind {
-            IntegrationErrorKind::InvalidInput(m) => {
-                return write!(f, "invalid integration input: {m}")
-            }
-            IntegrationErrorKind::NonFinite => write!(f, "non-finite state or derivative")?,
+        match self {
+            IntegrationErrorKind::InvalidInput(m) => write!(f, "invalid integration input: {m}"),
+            IntegrationErrorKind::NonFinite => write!(f, "non-finite state or derivative"),
             IntegrationErrorKind::StepSizeUnderflow { step } => {
-                write!(f, "step size {step:e} fell below the minimum step size")?
+                write!(f, "step size {step:e} fell below the minimum step size")
             }
             IntegrationErrorKind::TooManySteps { max_steps } => {
-                write!(f, "more than {max_steps} steps needed")?
+                write!(f, "more than {max_steps} steps needed")
             }
-            IntegrationErrorKind::Rhs(m) => write!(f, "right-hand side failed: {m}")?,
+            IntegrationErrorKind::Rhs(m) => write!(f, "right-hand side failed: {m}"),
+        }
+    }
+}
+
+impl fmt::Display for IntegrationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.kind)?;
+        if matches!(self.kind, IntegrationErrorKind::InvalidInput(_)) {
+            return Ok(());
         }
         write!(f, " at t = {} with state {:?}", self.time, self.state)
     }

@@ -7,15 +7,16 @@ use std::path::{Path, PathBuf};
 use ascent_ode::{AdaptiveOptions, Method};
 use ascent_shooting::{
     Bounds, ControlParameterization, FinalTime, InitialGuess, IntervalParallelism, MeshRefinement,
-    OcpBounds, OptimalControlProblem, Scaling, SolveOptions, TranscriptionOptions,
+    ModelLabels, OcpBounds, OptimalControlProblem, Scaling, SolveOptions, TranscriptionOptions,
 };
 use ascent_sqp::{Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions};
 
 use crate::compile::{Compiler, Names, TableRef, RESERVED};
 use crate::error::{with_column, InputError};
+use crate::evaluation_error::ExpressionLabels;
 use crate::expression::{parse, BinaryOp, Expr};
 use crate::format::*;
-use crate::result::{NamedUnit, ResultTrajectory};
+use crate::result::{ConstraintInfo, NamedUnit, ResultTrajectory};
 use crate::table::{Interpolation1d, Interpolation2d, Table1d, Table2d};
 use crate::tape::{Op, Tables, TapeBuilder};
 use crate::user_model::{UserModel, VEHICLE_CONTROLS, VEHICLE_MODEL, VEHICLE_STATES};
@@ -59,10 +60,10 @@ pub struct CompiledProblem {
     pub controls: Vec<NamedUnit>,
     /// Static parameters with units, in the order of `model.static_parameters`.
     pub parameters: Vec<NamedUnit>,
-    /// Definition names.
-    pub definitions: Vec<String>,
-    /// Path constraint names.
-    pub path_constraints: Vec<String>,
+    /// Definitions with units, in file order.
+    pub definitions: Vec<NamedUnit>,
+    /// Path constraints (name, unit, bounds), in file order.
+    pub path_constraints: Vec<ConstraintInfo>,
     /// Boundary constraint names.
     pub boundary_constraints: Vec<String>,
     /// Number of 1-D and 2-D tables.
@@ -166,7 +167,14 @@ pub fn parse_problem_file(text: &str) -> Result<ProblemFile, InputError> {
         } else if message.starts_with("missing field") {
             message.push_str("; add it (see docs/problem-format.md)");
         }
-        InputError::new(if path == "." { String::new() } else { path }, message)
+        // serde_path_to_error writes "." for the top level and "?" where the path is unknown
+        // (a syntax error before the first key): the line and column then locate the error
+        let path = if path == "." || path == "?" {
+            String::new()
+        } else {
+            path
+        };
+        InputError::new(path, message)
     })?;
     de.end()
         .map_err(|e| InputError::new("", format!("invalid JSON after the problem object: {e}")))?;
@@ -619,11 +627,15 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         let e = parse_at(&format!("model.definitions[{i}].expr"), &d.expr)?;
         names.definitions.push((d.name.clone(), e));
     }
-    // Every definition compiles on its own (errors in unused ones are reported too).
+    // Every definition compiles on its own (errors in unused ones are reported too); its
+    // own tape names it when it is the first one that is not finite at a failing point.
+    let mut definition_tapes = Vec::new();
     for i in 0..names.definitions.len() {
         let mut c = Compiler::new(&names, TapeBuilder::new(&tables));
-        c.point(&names.definitions[i].1.clone(), i)
+        let r = c
+            .point(&names.definitions[i].1.clone(), i)
             .map_err(|e| compile_error(&format!("model.definitions[{i}].expr"), e))?;
+        definition_tapes.push(c.builder.finish(vec![r]));
     }
     let nx = names.states.len();
     let nu = names.controls.len();
@@ -875,6 +887,45 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         &parameter_guess,
     )?;
 
+    let constraint_label = |section: &str, k: usize, spec: &ConstraintSpec| {
+        let what = if spec.name.is_empty() {
+            &spec.expr
+        } else {
+            &spec.name
+        };
+        format!("{section}[{k}] '{what}'")
+    };
+    let mut dynamics_labels: Vec<String> = names
+        .states
+        .iter()
+        .map(|s| match vehicle {
+            Some(_) => format!("the built-in vehicle's d{s}/dt"),
+            None => format!("model.dynamics.{s}"),
+        })
+        .collect();
+    if running_integrand.is_some() {
+        dynamics_labels.push(integrand_path.clone());
+    }
+    let labels = ExpressionLabels {
+        model: ModelLabels {
+            states: names.states.clone(),
+            controls: names.controls.clone(),
+            parameters: names.parameters.clone(),
+            path: (file.path_constraints.iter().enumerate())
+                .map(|(k, c)| constraint_label("path_constraints", k, c))
+                .collect(),
+            boundary: (file.boundary_constraints.iter().enumerate())
+                .map(|(k, c)| constraint_label("boundary_constraints", k, c))
+                .collect(),
+            objective: objective_path.clone(),
+        },
+        dynamics: dynamics_labels,
+        integrand: integrand_path.clone(),
+        definitions: (names.definitions.iter().enumerate())
+            .map(|(i, (name, _))| format!("model.definitions[{i}] '{name}'"))
+            .collect(),
+        definition_tapes,
+    };
     let user_model = UserModel {
         nx,
         nu,
@@ -887,6 +938,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         mayer,
         path: path_tape,
         boundary: boundary_tape,
+        labels,
     };
     let problem = OptimalControlProblem {
         model: user_model,
@@ -942,8 +994,21 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
                 unit: p.unit.clone(),
             })
             .collect(),
-        definitions: model.definitions.iter().map(|d| d.name.clone()).collect(),
-        path_constraints: named(&file.path_constraints, "path_constraints"),
+        definitions: (model.definitions.iter())
+            .map(|d| NamedUnit {
+                name: d.name.clone(),
+                unit: d.unit.clone(),
+            })
+            .collect(),
+        path_constraints: (named(&file.path_constraints, "path_constraints").into_iter())
+            .zip(&file.path_constraints)
+            .map(|(name, c)| ConstraintInfo {
+                name,
+                unit: c.unit.clone(),
+                lower: c.lower,
+                upper: c.upper,
+            })
+            .collect(),
         boundary_constraints: named(&file.boundary_constraints, "boundary_constraints"),
         tables: (tables.one.len(), tables.two.len()),
     })

@@ -17,6 +17,7 @@ mod bundle;
 pub mod compile;
 mod convert;
 mod error;
+mod evaluation_error;
 pub mod expression;
 pub mod format;
 mod non_smooth;
@@ -32,12 +33,14 @@ pub use convert::{
     parse_problem_value, CompiledProblem, Sense,
 };
 pub use error::InputError;
+pub use evaluation_error::ExpressionLabels;
 pub use format::{GuessMethod, ProblemFile};
 pub use non_smooth::{non_smooth_terms, NonSmoothTerm};
 pub use overrides::SolveOverrides;
 pub use result::{
-    write_atomically, write_result, ConstraintViolations, IntervalErrorRow, IterationRow, MeshRow,
-    MeshSection, Multipliers, NamedUnit, RefinementRow, ResultFile, TrajectorySamples,
+    write_atomically, write_result, ConstraintInfo, ConstraintViolations, IntervalErrorRow,
+    IterationRow, MeshRow, MeshSection, Multipliers, NamedUnit, RefinementRow, ResultFile,
+    TrajectorySamples,
 };
 pub use tape::{Tables, Tape};
 pub use user_model::UserModel;

@@ -18,31 +18,65 @@ pub struct NamedUnit {
     pub unit: String,
 }
 
-/// Samples of a trajectory: `states[k][i]` is state i at `times[k]`.
+/// A path constraint as results report it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConstraintInfo {
+    /// Its `name` in the file, or `path_constraints[k]` without one.
+    pub name: String,
+    /// Unit as in the problem file.
+    pub unit: String,
+    /// Lower bound (the constraint's unit; `null`: none).
+    pub lower: Option<f64>,
+    /// Upper bound (the constraint's unit; `null`: none).
+    pub upper: Option<f64>,
+}
+
+/// Samples of a trajectory: `states[k][i]` is state i at `times[k]`. A value that is not
+/// finite is written as `null` (and read back as NaN).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrajectorySamples {
     /// Times (model time units).
     pub times: Vec<f64>,
-    /// State vectors, one per time.
+    /// State vectors, one per time (the states' units).
+    #[serde(deserialize_with = "nan_for_null")]
     pub states: Vec<Vec<f64>>,
-    /// Control vectors, one per time.
+    /// Control vectors, one per time (the controls' units).
+    #[serde(deserialize_with = "nan_for_null")]
     pub controls: Vec<Vec<f64>>,
+    /// Values of the definitions, one vector per time in the order of `definitions` (their
+    /// units); empty without definitions.
+    #[serde(default, deserialize_with = "nan_for_null")]
+    pub definitions: Vec<Vec<f64>>,
+    /// Values of the path constraints' expressions, one vector per time in the order of
+    /// `path_constraints` (their units); empty without path constraints.
+    #[serde(default, deserialize_with = "nan_for_null")]
+    pub path_constraints: Vec<Vec<f64>>,
 }
 
-/// How well the result satisfies the constraints.
+/// Reads `null` entries (non-finite values as written) as NaN.
+fn nan_for_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+    let rows: Vec<Vec<Option<f64>>> = Deserialize::deserialize(d)?;
+    Ok(rows
+        .into_iter()
+        .map(|r| r.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+        .collect())
+}
+
+/// How well the result satisfies the constraints; `null` for a measure the solve never
+/// evaluated (a failure at the starting point).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConstraintViolations {
     /// Largest continuity defect |Phi_k - s_{k+1}| / state scale.
-    pub max_continuity_defect: f64,
+    pub max_continuity_defect: Option<f64>,
     /// Largest violation of a bound, path or boundary constraint (scaled units).
-    pub max_constraint_violation: f64,
+    pub max_constraint_violation: Option<f64>,
     /// Largest deviation of the dense re-integration (DOPRI5, 1e-10) from the node
     /// states / state scale.
-    pub dense_deviation: f64,
+    pub dense_deviation: Option<f64>,
     /// Scaled KKT stationarity error at the final iterate.
-    pub stationarity: f64,
+    pub stationarity: Option<f64>,
     /// Scaled complementarity error at the final iterate.
-    pub complementarity: f64,
+    pub complementarity: Option<f64>,
 }
 
 /// Multipliers of the NLP (scaled NLP units unless stated).
@@ -59,6 +93,13 @@ pub struct Multipliers {
     pub constraints: Vec<f64>,
     /// Multiplier of every NLP variable bound.
     pub bounds: Vec<f64>,
+    /// Multipliers of the path constraints at each node where they are enforced
+    /// (`path_constraints[k][i]`, nodes 0..N-1, or 0..N with piecewise-linear controls),
+    /// scaled like `costates` (the row multiplier over the constraint's scale): > 0 at an
+    /// active upper bound, < 0 at an active lower bound, 0 when inactive; empty without path
+    /// constraints.
+    #[serde(default)]
+    pub path_constraints: Vec<Vec<f64>>,
 }
 
 /// One SQP iteration.
@@ -215,6 +256,13 @@ pub struct ResultFile {
     pub states: Vec<NamedUnit>,
     /// Controls in order.
     pub controls: Vec<NamedUnit>,
+    /// Definitions in file order, with units (values in `nodes` and `dense`).
+    #[serde(default)]
+    pub definitions: Vec<NamedUnit>,
+    /// Path constraints in file order, with units and bounds (values in `nodes` and
+    /// `dense`, multipliers in `multipliers.path_constraints`).
+    #[serde(default)]
+    pub path_constraints: Vec<ConstraintInfo>,
     /// Node values (N + 1 nodes).
     pub nodes: TrajectorySamples,
     /// Dense re-integration of the optimal controls.
@@ -236,6 +284,42 @@ pub struct ResultFile {
 
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
+}
+
+/// Values at one sample (time s, states, controls).
+type SampleFn<'a> = dyn Fn(f64, &[f64], &[f64]) -> Vec<f64> + 'a;
+
+/// The samples at `times` with the definitions' and path constraints' values computed
+/// from the problem's expressions (static parameters `parameters`).
+fn samples(
+    problem: &CompiledProblem,
+    parameters: &[f64],
+    times: &[f64],
+    states: &[Vec<f64>],
+    controls: &[Vec<f64>],
+) -> TrajectorySamples {
+    let model = &problem.problem.model;
+    let at = |f: &SampleFn, wanted: bool| -> Vec<Vec<f64>> {
+        if !wanted {
+            return Vec::new();
+        }
+        (times.iter().zip(states).zip(controls))
+            .map(|((t, x), u)| f(*t, x, u))
+            .collect()
+    };
+    TrajectorySamples {
+        times: times.to_vec(),
+        states: states.to_vec(),
+        controls: controls.to_vec(),
+        definitions: at(
+            &|t, x, u| model.definition_values(t, x, u, parameters),
+            !problem.definitions.is_empty(),
+        ),
+        path_constraints: at(
+            &|t, x, u| model.path_values(t, x, u, parameters),
+            !problem.path_constraints.is_empty(),
+        ),
+    }
 }
 
 impl ResultFile {
@@ -265,28 +349,35 @@ impl ResultFile {
             solve_seconds: sqp.timings.total,
             states: problem.states.clone(),
             controls: problem.controls.clone(),
-            nodes: TrajectorySamples {
-                times: solution.node_times.clone(),
-                states: solution.states.clone(),
-                controls: solution.controls.clone(),
-            },
-            dense: TrajectorySamples {
-                times: solution.dense.times.clone(),
-                states: solution.dense.states.clone(),
-                controls: solution.dense.controls.clone(),
-            },
+            definitions: problem.definitions.clone(),
+            path_constraints: problem.path_constraints.clone(),
+            nodes: samples(
+                problem,
+                &solution.parameters,
+                &solution.node_times,
+                &solution.states,
+                &solution.controls,
+            ),
+            dense: samples(
+                problem,
+                &solution.parameters,
+                &solution.dense.times,
+                &solution.dense.states,
+                &solution.dense.controls,
+            ),
             violations: ConstraintViolations {
-                max_continuity_defect: solution.max_continuity_defect,
-                max_constraint_violation: solution.max_constraint_violation,
-                dense_deviation: solution.dense_deviation,
-                stationarity: sqp.kkt.stationarity,
-                complementarity: sqp.kkt.complementarity,
+                max_continuity_defect: finite(solution.max_continuity_defect),
+                max_constraint_violation: finite(solution.max_constraint_violation),
+                dense_deviation: finite(solution.dense_deviation),
+                stationarity: finite(sqp.kkt.stationarity),
+                complementarity: finite(sqp.kkt.complementarity),
             },
             multipliers: Multipliers {
                 costates: solution.costates.clone(),
                 parameter_costates: solution.parameter_costates.clone(),
                 constraints: sqp.constraint_multipliers.clone(),
                 bounds: sqp.bound_multipliers.clone(),
+                path_constraints: solution.path_multipliers.clone(),
             },
             history: sqp
                 .history

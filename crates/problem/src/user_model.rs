@@ -2,10 +2,11 @@
 //! [`OcpModel`] on any scalar type.
 
 use ascent_ode::{RhsError, Scalar};
-use ascent_shooting::{dynamics_then_running_cost, OcpModel};
+use ascent_shooting::{dynamics_then_running_cost, ModelLabels, OcpModel};
 
 use ascent_vehicle::{state_rates, VehicleParameters};
 
+use crate::evaluation_error::{explain_non_finite, ExpressionLabels};
 use crate::tape::{Tables, Tape};
 
 /// Names of the built-in generic hypersonic vehicle's states and controls, in order.
@@ -44,6 +45,8 @@ pub struct UserModel {
     pub path: Tape,
     /// Boundary constraints (one output each).
     pub boundary: Tape,
+    /// The expressions' names as the file spells their paths, for messages.
+    pub labels: ExpressionLabels,
 }
 
 impl OcpModel for UserModel {
@@ -55,6 +58,19 @@ impl OcpModel for UserModel {
     }
     fn parameter_dim(&self) -> usize {
         self.np
+    }
+    fn labels(&self) -> Option<&ModelLabels> {
+        Some(&self.labels.model)
+    }
+    fn explain_non_finite(&self, t: f64, x: &[f64], u: &[f64], p: &[f64]) -> Option<String> {
+        let mut out = vec![0.0; self.nx + usize::from(self.has_running_cost())];
+        if self
+            .dynamics_and_running_cost(t, x, u, p, &mut out)
+            .is_err()
+        {
+            return None;
+        }
+        explain_non_finite(&self.labels, &self.tables, &out, (t, x, u, p))
     }
     fn dynamics<D: Scalar>(
         &self,
@@ -127,5 +143,25 @@ impl OcpModel for UserModel {
     fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], tf: D, p: &[D], out: &mut [D]) {
         self.boundary
             .eval([x0, xf, std::slice::from_ref(&tf), p], &self.tables, out);
+    }
+}
+
+impl UserModel {
+    /// The definitions' values at `(t, x, u, p)` (model units), in file order.
+    pub fn definition_values(&self, t: f64, x: &[f64], u: &[f64], p: &[f64]) -> Vec<f64> {
+        (self.labels.definition_tapes.iter())
+            .map(|tape| {
+                let mut out = [0.0];
+                tape.eval([&[t], x, u, p], &self.tables, &mut out);
+                out[0]
+            })
+            .collect()
+    }
+
+    /// The path constraints' expressions at `(t, x, u, p)` (model units), in file order.
+    pub fn path_values(&self, t: f64, x: &[f64], u: &[f64], p: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.path.outputs()];
+        self.path_constraints(t, x, u, p, &mut out);
+        out
     }
 }

@@ -14,11 +14,13 @@
 //!   an error estimate per interval ([`IntervalError`]); with [`MeshRefinement`] it refines
 //!   the grid until the estimate meets a tolerance.
 
+mod evaluation_failure;
 mod guess;
 mod interval_error;
 mod layout;
 mod mesh_refinement;
 mod model;
+mod model_labels;
 mod nlp;
 mod point_function;
 mod problem;
@@ -33,6 +35,7 @@ pub use guess::{default_parameter_guess, describe as describe_guess, InitialGues
 pub use interval_error::IntervalError;
 pub use mesh_refinement::{MeshRecord, MeshRefinement, RefinementOutcome};
 pub use model::{dynamics_then_running_cost, OcpModel};
+pub use model_labels::{describe_point, ModelLabels};
 pub use problem::{
     Bounds, ControlParameterization, FinalTime, IntervalParallelism, OcpBounds, ProblemError,
     Scaling, TranscriptionOptions, PARALLEL_MIN_PASS_SECONDS,

@@ -2,6 +2,8 @@
 
 use ascent_ode::{RhsError, Scalar};
 
+use crate::model_labels::ModelLabels;
+
 /// The functions of an optimal control problem on `t in [0, tf]`:
 ///
 /// ```text
@@ -26,6 +28,16 @@ pub trait OcpModel: Sync {
     /// Number of static parameters `np` (default 0).
     fn parameter_dim(&self) -> usize {
         0
+    }
+    /// Names of the variables and constraint outputs for messages (default none: indices).
+    fn labels(&self) -> Option<&ModelLabels> {
+        None
+    }
+    /// For messages: which of the model's expressions is not finite at `(t, x, u, p)`
+    /// (model units) and why, when the model can tell (default: it cannot).
+    fn explain_non_finite(&self, t: f64, x: &[f64], u: &[f64], p: &[f64]) -> Option<String> {
+        let _ = (t, x, u, p);
+        None
     }
     /// Writes `dx/dt = f(t, x, u, p)` (state units per time unit) into `dxdt`, at time `t`
     /// (time units) with states `x`, controls `u` and static parameters `p` (model units).

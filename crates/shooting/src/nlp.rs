@@ -10,6 +10,7 @@ use ascent_ode::DenseMatrix;
 use ascent_sqp::{EvalError, Nlp};
 
 use crate::model::OcpModel;
+use crate::model_labels::{describe_point, output_label};
 use crate::point_function::{values_and_jacobian, weighted_hessian, PointFunction};
 use crate::transcription::{hessian_entries, Endpoint, HessianEntry, PathAtNode, Transcription};
 
@@ -50,10 +51,90 @@ impl<M: OcpModel> Transcription<'_, M> {
     }
 }
 
+impl<M: OcpModel> Transcription<'_, M> {
+    /// What NLP constraint row `r` is, in the model's names, with the point it is evaluated
+    /// at (values must be cached): `path_constraints[1] 'q' at node 3 (t = 0.6, h = 1, ...)`.
+    pub(crate) fn row_description(&self, r: usize) -> String {
+        let l = &self.layout;
+        let labels = self.model.labels();
+        let nodes = self.cache.nodes.as_ref().unwrap();
+        let at_node = |k: usize| {
+            describe_point(
+                labels,
+                nodes.final_times[k] * self.tau[k],
+                &nodes.states[k],
+                &nodes.controls[k],
+                &nodes.parameters[k],
+            )
+        };
+        for k in 0..l.intervals {
+            if l.continuity_rows(k).contains(&r) {
+                let i = r - l.continuity_rows(k).start;
+                let state = labels
+                    .and_then(|n| n.states.get(i).cloned())
+                    .unwrap_or_else(|| format!("x[{i}]"));
+                return format!(
+                    "the continuity of state {state} over shooting interval {k} (from {})",
+                    at_node(k)
+                );
+            }
+            if l.chain_rows(k).contains(&r) {
+                return format!("the parameter and final-time chain of shooting interval {k}");
+            }
+            if l.substep_rows(k).contains(&r) {
+                let i = (r - l.substep_rows(k).start) % l.npath.max(1);
+                return format!(
+                    "{} at a sub-step point of shooting interval {k} (from {})",
+                    output_label(labels.map(|n| n.path.as_slice()), "path constraint", i),
+                    at_node(k)
+                );
+            }
+        }
+        for k in 0..l.path_nodes() {
+            if l.path_rows(k).contains(&r) {
+                let i = r - l.path_rows(k).start;
+                return format!(
+                    "{} at node {k} ({})",
+                    output_label(labels.map(|n| n.path.as_slice()), "path constraint", i),
+                    at_node(k)
+                );
+            }
+        }
+        let i = r - l.boundary_rows().start;
+        format!(
+            "{} (initial {}; final {})",
+            output_label(
+                labels.map(|n| n.boundary.as_slice()),
+                "boundary constraint",
+                i
+            ),
+            at_node(0),
+            at_node(l.intervals)
+        )
+    }
+}
+
 impl<M: OcpModel> Nlp for Transcription<'_, M> {
     fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
         self.ensure_values(x)?;
-        Ok(self.physical_objective() / self.scaling.objective)
+        let f = self.physical_objective();
+        if !f.is_finite() {
+            let labels = self.model.labels();
+            let name = labels.map_or("the objective", |l| l.objective.as_str());
+            let nodes = self.cache.nodes.as_ref().unwrap();
+            let n = self.layout.intervals;
+            return Err(EvalError::new(format!(
+                "{name} is {f} at the final time: {}",
+                describe_point(
+                    labels,
+                    nodes.final_times[n],
+                    &nodes.states[n],
+                    &[],
+                    &nodes.parameters[n]
+                )
+            )));
+        }
+        Ok(f / self.scaling.objective)
     }
 
     fn hessian_expected(&mut self, expected: bool) {
@@ -137,7 +218,11 @@ impl<M: OcpModel> Nlp for Transcription<'_, M> {
             }
         }
         if let Some(i) = c.iter().position(|v| !v.is_finite()) {
-            return Err(EvalError::new(format!("constraint row {i} is not finite")));
+            return Err(EvalError::new(format!(
+                "{} is {}",
+                self.row_description(i),
+                c[i] * self.constraint_scale[i]
+            )));
         }
         Ok(())
     }

@@ -52,6 +52,10 @@ pub struct OcpSolution {
     /// to p_0..p_k to minus it); the last one balances the Mayer term's and the boundary
     /// constraints' parameter gradient.
     pub parameter_costates: Vec<Vec<f64>>,
+    /// Multipliers of the path constraints at each node where they are enforced (N, or
+    /// N + 1 with piecewise-linear controls, vectors of the path dimension), scaled like
+    /// `costates` (the row multiplier over the row's scale).
+    pub path_multipliers: Vec<Vec<f64>>,
     /// Largest continuity defect |Phi_k - s_{k+1}| divided by the state scale.
     pub max_continuity_defect: f64,
     /// Largest violation of a variable bound, path or boundary constraint (scaled units);
@@ -99,6 +103,13 @@ impl<M: OcpModel> Transcription<'_, M> {
                     .collect()
             })
             .collect();
+        let path_multipliers = if l.npath == 0 {
+            Vec::new()
+        } else {
+            (0..l.path_nodes())
+                .map(|k| l.path_rows(k).map(physical_multiplier).collect())
+                .collect()
+        };
         let mut max_defect: f64 = 0.0;
         let mut max_violation: f64 = 0.0;
         let structure = self.structure();
@@ -118,6 +129,13 @@ impl<M: OcpModel> Transcription<'_, M> {
                 .max(0.0);
             max_violation = max_violation.max(v);
         }
+        // constraints never evaluated (a failure at the starting point) have no violation
+        if sqp.constraint_values.len() != structure.constraint_lower.len()
+            || sqp.constraint_values.iter().any(|c| !c.is_finite())
+        {
+            max_defect = f64::NAN;
+            max_violation = f64::NAN;
+        }
         let (dense, dense_deviation, interval_errors) =
             self.reintegrate(&nodes, samples_per_interval.max(1));
         OcpSolution {
@@ -132,6 +150,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             controls: nodes.controls.clone(),
             costates,
             parameter_costates,
+            path_multipliers,
             max_continuity_defect: max_defect,
             max_constraint_violation: max_violation,
             dense,

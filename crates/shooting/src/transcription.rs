@@ -3,9 +3,7 @@
 
 use std::collections::HashMap;
 
-use ascent_ode::{
-    integrate, DenseMatrix, IntegrationError, Method, SecondOrderTensor, StepSequence,
-};
+use ascent_ode::{integrate, DenseMatrix, Method, SecondOrderTensor, StepSequence};
 use ascent_sqp::{EvalError, NlpStructure};
 use rayon::prelude::*;
 
@@ -229,10 +227,6 @@ impl<M: OcpModel> PointFunction for PathAtSubsteps<'_, M> {
             out.iter_mut().for_each(|o| *o = D::from(f64::NAN));
         }
     }
-}
-
-pub(crate) fn eval_error(k: usize, e: IntegrationError) -> EvalError {
-    EvalError::new(format!("shooting interval {k}: {e}"))
 }
 
 impl<'a, M: OcpModel> Transcription<'a, M> {
@@ -810,12 +804,12 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                     let seq = StepSequence::uniform(method.tableau(), steps.max(1));
                     let end = seq
                         .propagate(&system, 0.0, 1.0, &x0, &p)
-                        .map_err(|e| eval_error(k, e))?;
+                        .map_err(|e| self.interval_eval_error(k, e))?;
                     Ok((seq, end))
                 }
                 _ => {
                     let out = integrate(&system, &method, 0.0, 1.0, &x0, &p)
-                        .map_err(|e| eval_error(k, e))?;
+                        .map_err(|e| self.interval_eval_error(k, e))?;
                     Ok((out.steps, out.x_end))
                 }
             }
@@ -880,7 +874,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             let s = ends[k]
                 .0
                 .first_order_selected(&system, 0.0, 1.0, &x0, &p, &self.interval_selection(k))
-                .map_err(|e| eval_error(k, e))?;
+                .map_err(|e| self.interval_eval_error(k, e))?;
             Ok(s.jacobian)
         })?;
         self.cache.jacobians = Some(jacobians);
@@ -925,7 +919,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let system = self.interval_system(k);
         let (x0, p) = self.interval_point(nodes, k);
         seq.second_order_tensor_selected(&system, 0.0, 1.0, &x0, &p, &self.interval_selection(k))
-            .map_err(|e| eval_error(k, e))
+            .map_err(|e| self.interval_eval_error(k, e))
     }
 
     /// Computes the interval second derivatives together with the Jacobians (one pass per

@@ -44,6 +44,15 @@ pub struct KktErrors {
 }
 
 impl KktErrors {
+    /// Errors that were never evaluated (NaN): a failure at the starting point.
+    pub fn not_evaluated() -> Self {
+        Self {
+            primal_infeasibility: f64::NAN,
+            stationarity: f64::NAN,
+            complementarity: f64::NAN,
+        }
+    }
+
     /// The largest of the three errors.
     pub fn max(&self) -> f64 {
         self.primal_infeasibility

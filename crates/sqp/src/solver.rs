@@ -759,7 +759,7 @@ impl<'a> Run<'a> {
                     nan_point(&x),
                     lambda,
                     nu,
-                    KktErrors::default(),
+                    KktErrors::not_evaluated(),
                     Vec::new(),
                     start,
                 );
@@ -773,7 +773,7 @@ impl<'a> Run<'a> {
                 point,
                 lambda,
                 nu,
-                KktErrors::default(),
+                KktErrors::not_evaluated(),
                 Vec::new(),
                 start,
             );

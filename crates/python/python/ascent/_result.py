@@ -24,15 +24,37 @@ class Trajectory:
         controls: control name -> values at the times, shape (K,).
         state_matrix: all states, shape (K, number of states), in the problem's order.
         control_matrix: all controls, shape (K, number of controls).
+        definitions: definition name -> values at the times, shape (K,), each in its unit
+            (``Result.units``); empty without definitions.
+        path_constraints: path constraint name -> its expression's values at the times,
+            shape (K,), in its unit; empty without path constraints.
+        Values that are not finite (``null`` in the file) are NaN.
     """
 
-    def __init__(self, samples: Dict[str, Any], state_names: List[str], control_names: List[str]):
+    def __init__(
+        self,
+        samples: Dict[str, Any],
+        state_names: List[str],
+        control_names: List[str],
+        definition_names: Optional[List[str]] = None,
+        path_names: Optional[List[str]] = None,
+    ):
         self.times = np.array(samples["times"], dtype=float)
         k = len(self.times)
         self.state_matrix = np.array(samples["states"], dtype=float).reshape(k, len(state_names))
         self.control_matrix = np.array(samples["controls"], dtype=float).reshape(k, len(control_names))
         self.states = {n: self.state_matrix[:, i].copy() for i, n in enumerate(state_names)}
         self.controls = {n: self.control_matrix[:, i].copy() for i, n in enumerate(control_names)}
+
+        def columns(key: str, names: Optional[List[str]]) -> Dict[str, np.ndarray]:
+            rows = samples.get(key) or []
+            if not names or not rows:
+                return {}
+            m = np.array(rows, dtype=float).reshape(k, len(names))
+            return {n: m[:, i].copy() for i, n in enumerate(names)}
+
+        self.definitions = columns("definitions", definition_names)
+        self.path_constraints = columns("path_constraints", path_names)
 
     def __repr__(self) -> str:
         return f"Trajectory({len(self.times)} samples, states {list(self.states)}, controls {list(self.controls)})"
@@ -57,11 +79,14 @@ class Result:
         iterations: SQP iterations.
         solve_seconds: wall-clock seconds of the solve (s).
         static_parameters: name -> optimal value, in the unit of its declaration.
-        units: state, control and static parameter name -> unit.
+        units: state, control, static parameter, definition and path constraint name -> unit.
         nodes: the trajectory at the N + 1 shooting nodes (``Trajectory``).
         dense: the optimal controls re-integrated on a fine grid (``Trajectory``).
         times, states, controls: shortcuts for ``nodes.times``, ``nodes.states``,
             ``nodes.controls``.
+        path_multipliers: path constraint name -> its multiplier at each node where it is
+            enforced (N, or N + 1 with piecewise-linear controls), scaled like the costates:
+            > 0 at an active upper bound, < 0 at an active lower bound.
         violations: max_continuity_defect, max_constraint_violation, dense_deviation,
             stationarity, complementarity (dimensionless, in the solver's scaling).
         history: one dict per SQP iteration (docs/sqp.md, "Iteration log").
@@ -83,17 +108,22 @@ class Result:
         self.iterations: int = d["iterations"]
         self.solve_seconds: float = d["solve_seconds"]
         self.static_parameters: Dict[str, Optional[float]] = dict(d.get("static_parameters", {}))
-        names = lambda key: [s["name"] for s in d[key]]  # noqa: E731
+        names = lambda key: [s["name"] for s in d.get(key, [])]  # noqa: E731
         self.units: Dict[str, str] = {
             s["name"]: s["unit"]
-            for key in ("states", "controls", "static_parameter_units")
+            for key in ("states", "controls", "static_parameter_units", "definitions", "path_constraints")
             for s in d.get(key, [])
         }
-        self.nodes = Trajectory(d["nodes"], names("states"), names("controls"))
-        self.dense = Trajectory(d["dense"], names("states"), names("controls"))
+        extra = (names("definitions"), names("path_constraints"))
+        self.nodes = Trajectory(d["nodes"], names("states"), names("controls"), *extra)
+        self.dense = Trajectory(d["dense"], names("states"), names("controls"), *extra)
         self.times = self.nodes.times
         self.states = self.nodes.states
         self.controls = self.nodes.controls
+        pm = np.array(d["multipliers"].get("path_constraints") or [], dtype=float)
+        self.path_multipliers: Dict[str, np.ndarray] = (
+            {n: pm[:, i].copy() for i, n in enumerate(extra[1])} if pm.size else {}
+        )
         self.violations: Dict[str, Optional[float]] = dict(d["violations"])
         self.history: List[Dict[str, Any]] = d["history"]
         self.mesh: Optional[Dict[str, Any]] = d.get("mesh")

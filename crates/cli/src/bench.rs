@@ -9,6 +9,7 @@ use ascent_problem::{load_problem, ResultFile};
 use ascent_shooting::solve;
 
 use crate::exit_code;
+use crate::progress::Progress;
 
 /// Options of the command.
 pub struct BenchArgs {
@@ -52,6 +53,7 @@ pub fn run(args: &BenchArgs) -> u8 {
         "| problem | N | status | objective (as in the file) | iterations | median solve (s) | per iteration (ms) | derivatives | Hessian + convexification | QP set-up | QP solve | line search |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let progress = Progress::new(args.problems.len() * intervals.len() * args.repeat, "bench");
     for path in &args.problems {
         let mut compiled = match load_problem(path) {
             Ok(p) => p,
@@ -67,9 +69,18 @@ pub fn run(args: &BenchArgs) -> u8 {
             }
             let mut times = Vec::new();
             let mut last = None;
-            for _ in 0..args.repeat {
+            for k in 0..args.repeat {
+                progress.step(&format!(
+                    "{} at N = {}, solve {} of {}",
+                    compiled.name,
+                    compiled.options.transcription.intervals,
+                    k + 1,
+                    args.repeat
+                ));
                 let start = Instant::now();
-                match solve(&compiled.problem, &compiled.guess, &compiled.options, None) {
+                let solved = solve(&compiled.problem, &compiled.guess, &compiled.options, None);
+                progress.advance();
+                match solved {
                     Ok(s) => {
                         times.push(start.elapsed().as_secs_f64());
                         last = Some(s);
@@ -87,21 +98,23 @@ pub fn run(args: &BenchArgs) -> u8 {
             // the objective as the file states it (a maximized value is positive), not the
             // scaled NLP's
             let objective = ResultFile::new(&compiled, &s).objective.unwrap_or(f64::NAN);
-            println!(
-                "| {} | {} | {:?} | {:.8e} | {} | {:.3} | {:.2} | {} | {} | {} | {} | {} |",
-                compiled.name,
-                compiled.options.transcription.intervals,
-                s.status,
-                objective,
-                s.iterations,
-                wall,
-                1e3 * wall / s.iterations.max(1) as f64,
-                share(t.derivatives),
-                share(t.hessian),
-                share(t.qp_setup),
-                share(t.qp_solve),
-                share(t.line_search),
-            );
+            progress.suspend(|| {
+                println!(
+                    "| {} | {} | {:?} | {:.8e} | {} | {:.3} | {:.2} | {} | {} | {} | {} | {} |",
+                    compiled.name,
+                    compiled.options.transcription.intervals,
+                    s.status,
+                    objective,
+                    s.iterations,
+                    wall,
+                    1e3 * wall / s.iterations.max(1) as f64,
+                    share(t.derivatives),
+                    share(t.hessian),
+                    share(t.qp_setup),
+                    share(t.qp_solve),
+                    share(t.line_search),
+                )
+            });
         }
     }
     exit_code::SUCCESS
@@ -150,6 +163,7 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
         "| problem | file N | meshes | refined N | status | objective (as in the file) | largest error | distance from the reference | SQP iterations (all meshes) | refined solve (s) | uniform N, as accurate | its objective | its iterations | uniform solve (s) | refined / uniform time |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let progress = Progress::new(args.problems.len(), "bench --refine");
     for path in &args.problems {
         let mut compiled = match load_problem(path) {
             Ok(p) => p,
@@ -158,6 +172,7 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
                 return exit_code::BAD_INPUT;
             }
         };
+        progress.step(&compiled.name);
         compiled.options.sqp.verbosity = 0;
         let file_n = compiled.options.transcription.intervals;
         compiled.options.refinement =
@@ -248,7 +263,7 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
                 "-".into(),
             ),
         };
-        println!(
+        progress.suspend(|| println!(
             "| {} | {} | {} | {} | {:?}{} | {:.8e} | {:.2e} | {:.1e} | {} | {:.3} | {} | {} | {} | {} | {} |",
             compiled.name,
             file_n,
@@ -266,7 +281,8 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
             uit,
             utime,
             ratio
-        );
+        ));
+        progress.advance();
     }
     exit_code::SUCCESS
 }

@@ -69,10 +69,7 @@ pub fn run(path: &Path) -> u8 {
             println!("  final time:  free in [{lower}, {upper}], guess {guess}")
         }
     }
-    println!(
-        "  transcription: {} intervals, {:?} controls, {:?}",
-        t.intervals, t.controls, t.integrator
-    );
+    println!("  transcription: {}", t.describe());
     println!("  guess:       {}", describe_guess(&p.guess));
     let o = &p.options.sqp;
     println!(
@@ -104,12 +101,30 @@ pub fn run(path: &Path) -> u8 {
     match transcription {
         Ok(mut tr) => {
             let st = tr.structure();
+            let nonzeros = st.jacobian_pattern.len() + st.hessian_pattern.len();
             println!(
                 "  NLP: {} variables (node states, controls, per-node copies of the static \
-                 parameters and a free final time), {} constraints",
+                 parameters and a free final time), {} constraints, Jacobian {} and Hessian {} \
+                 nonzeros",
                 st.variables,
-                st.constraints()
+                st.constraints(),
+                st.jacobian_pattern.len(),
+                st.hessian_pattern.len()
             );
+            let estimate = estimated_solve_memory(nonzeros);
+            println!(
+                "  memory of a solve: about {} (estimated from the nonzeros, docs/cli.md)",
+                bytes_text(estimate)
+            );
+            if estimate > MEMORY_WARNING_BYTES {
+                eprintln!(
+                    "warning: {}: a solve needs about {} of memory ({} intervals); fewer \
+                     intervals, or mesh refinement from a coarse grid (--refine), need less",
+                    path.display(),
+                    bytes_text(estimate),
+                    t.intervals
+                );
+            }
             // the model, constraints and objective at the guess, before any solve
             let nodes = match tr.guess_nodes(&p.guess) {
                 Ok(nodes) => nodes,
@@ -135,4 +150,26 @@ pub fn run(path: &Path) -> u8 {
         }
     }
     SUCCESS
+}
+
+/// Peak memory of a solve per Jacobian or Hessian nonzero of the NLP (bytes): the largest
+/// ratio measured (docs/cli.md, "Memory"), so that the estimate errs high.
+const BYTES_PER_NONZERO: f64 = 2500.0;
+
+/// `check` warns when a solve would need more than this (bytes).
+const MEMORY_WARNING_BYTES: f64 = 2e9;
+
+/// The peak memory of a solve of an NLP with `nonzeros` Jacobian and Hessian nonzeros
+/// (bytes), with 30 MB for the binary, the model and small problems.
+fn estimated_solve_memory(nonzeros: usize) -> f64 {
+    30e6 + BYTES_PER_NONZERO * nonzeros as f64
+}
+
+/// A size in bytes as "12 MB", "3.2 GB".
+fn bytes_text(bytes: f64) -> String {
+    if bytes >= 1e9 {
+        format!("{:.1} GB", bytes / 1e9)
+    } else {
+        format!("{:.0} MB", bytes / 1e6)
+    }
 }

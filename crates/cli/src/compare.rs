@@ -2,9 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use ascent_compare::{run_comparison, write_outputs, Baselines, CompareOptions, ProblemKind};
+use ascent_compare::{
+    run_comparison_reporting, write_outputs, Baselines, CompareOptions, ComparisonStep, ProblemKind,
+};
 
 use crate::exit_code;
+use crate::progress::Progress;
 
 /// Exit code when the comparison ran but a reported full-dynamic solve did not converge.
 pub const NOT_CONVERGED: u8 = 9;
@@ -14,8 +17,9 @@ pub struct CompareArgs {
     pub problems: String,
     pub out: PathBuf,
     pub report: PathBuf,
-    /// Directory of ssto-min-fuel.json and ssto-min-time.json.
-    pub problem_dir: PathBuf,
+    /// Directory of ssto-min-fuel.json and ssto-min-time.json (`None`: `problems` if it
+    /// holds them, else the copies compiled into the binary).
+    pub problem_dir: Option<PathBuf>,
     pub write_baselines: Option<PathBuf>,
 }
 
@@ -30,9 +34,16 @@ pub fn run(args: &CompareArgs) -> u8 {
             }
         }
     }
+    let problem_dir = args.problem_dir.clone().or_else(|| {
+        let local = PathBuf::from("problems");
+        (problems.iter())
+            .all(|p| local.join(p.file_name()).is_file())
+            .then_some(local)
+    });
     let options = CompareOptions {
         problems,
-        ..CompareOptions::new(&args.problem_dir)
+        problem_dir: problem_dir.clone(),
+        ..CompareOptions::new("problems")
     };
     let mut checked = crate::output_paths::check_folder(&args.out, "output folder (--out)")
         .and_then(|_| crate::output_paths::check_file(&args.report, "report (--report)"));
@@ -46,11 +57,75 @@ pub fn run(args: &CompareArgs) -> u8 {
         return exit_code::OUTPUT_ERROR;
     }
     eprintln!(
-        "ascent compare: energy-state analysis and full-dynamic solves for {} (problem files in {})",
+        "ascent compare: energy-state analysis and full-dynamic solves for {} ({})",
         args.problems,
-        args.problem_dir.display()
+        match &problem_dir {
+            Some(dir) => format!("problem files in {}", dir.display()),
+            None => "no problems/ here: the problem files compiled into the binary".into(),
+        }
     );
-    let run = match run_comparison(&options) {
+    let paper = ascent_energy_state::paper_data();
+    let progress = Progress::new(options.steps(), "compare").ticking();
+    let mut started = 0;
+    let mut step = |name: String| {
+        if started > 0 {
+            progress.advance();
+        }
+        started += 1;
+        progress.step(&name);
+    };
+    // each result is printed as it comes; the bar (on a terminal) counts the steps
+    let run = run_comparison_reporting(&options, &mut |event| match event {
+        ComparisonStep::EnergyStateStage(stage) => step(format!("energy state: {stage}")),
+        ComparisonStep::EnergyStateDone(es) => {
+            for (kind, path, paper) in [
+                (ProblemKind::MinFuel, &es.min_fuel, &es.min_fuel_vs_paper),
+                (ProblemKind::MinTime, &es.min_time, &es.min_time_vs_paper),
+            ] {
+                if options.problems.contains(&kind) {
+                    progress.line(&format!(
+                        "{}: energy state {:.0} lb, {:.0} s (paper {:.0} lb, {:.0} s)",
+                        kind.name(),
+                        path.fuel_lb,
+                        path.time_s,
+                        paper.paper_energy_state_fuel_lb,
+                        paper.paper_energy_state_time_s
+                    ));
+                }
+            }
+        }
+        ComparisonStep::SolveStarts { problem, guess } => step(format!(
+            "{}: full dynamic from the {guess} guess",
+            problem.name()
+        )),
+        ComparisonStep::SolveDone { problem, solve: f } => {
+            let (paper_fuel, paper_time) = match problem {
+                ProblemKind::MinFuel => paper.nlp_min_fuel,
+                ProblemKind::MinTime => paper.nlp_min_time,
+            };
+            progress.line(&format!(
+                "{}: full dynamic from the {} guess: {} after {} SQP iterations in {:.1} s: {:.0} lb, {:.1} s (paper {:.0} lb, {:.0} s)",
+                problem.name(), f.guess, f.status, f.iterations, f.solve_seconds, f.fuel_lb, f.time_s,
+                paper_fuel, paper_time
+            ));
+        }
+        ComparisonStep::RefinementStarts { problem } => step(format!(
+            "{}: mesh refinement of the reported solution",
+            problem.name()
+        )),
+        ComparisonStep::RefinementDone { problem, refined } => progress.line(&format!(
+            "{}: refined to {:.0e}: {} meshes, {} intervals, {}: {:.0} lb, {:.1} s",
+            problem.name(),
+            refined.tolerance,
+            refined.meshes.len(),
+            refined.intervals,
+            refined.solve.status,
+            refined.solve.fuel_lb,
+            refined.solve.time_s
+        )),
+    });
+    drop(progress);
+    let run = match run {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -58,25 +133,7 @@ pub fn run(args: &CompareArgs) -> u8 {
         }
     };
     let comparison = &run.comparison;
-    let mut all_converged = true;
-    for p in &comparison.problems {
-        eprintln!(
-            "{}: energy state {:.0} lb, {:.0} s (paper {:.0} lb, {:.0} s)",
-            p.problem.name(),
-            p.energy_state_fuel_lb,
-            p.energy_state_time_s,
-            p.paper_energy_state_fuel_lb,
-            p.paper_energy_state_time_s
-        );
-        for f in &p.full {
-            eprintln!(
-                "{}: full dynamic from the {} guess: {} after {} SQP iterations in {:.1} s: {:.0} lb, {:.1} s (paper {:.0} lb, {:.0} s)",
-                p.problem.name(), f.guess, f.status, f.iterations, f.solve_seconds, f.fuel_lb, f.time_s,
-                p.paper_full_fuel_lb, p.paper_full_time_s
-            );
-        }
-        all_converged &= p.reported.is_some();
-    }
+    let all_converged = comparison.problems.iter().all(|p| p.reported.is_some());
     let command = format!(
         "ascent compare --problems {} --out {} --report {}",
         args.problems,

@@ -7,12 +7,13 @@
 use std::path::{Path, PathBuf};
 
 use ascent_energy_state::{
-    analysis_from_file, energy_state_analysis, time_scale_table_text, write_plots,
-    EnergyStateOptions, Mission,
+    analysis_from_file, energy_state_analysis_reporting, time_scale_table_text, write_plots,
+    EnergyStateOptions, Mission, ANALYSIS_STAGES,
 };
 use ascent_vehicle::VehicleParameters;
 
 use crate::exit_code;
+use crate::progress::Progress;
 
 fn load(problem: &Path) -> Result<(VehicleParameters, Mission, EnergyStateOptions), String> {
     analysis_from_file(problem).map_err(|e| format!("{}: {e}", problem.display()))
@@ -45,7 +46,22 @@ pub fn run(problem: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u
         eprintln!("error: {e}");
         return exit_code::OUTPUT_ERROR;
     }
-    let result = match energy_state_analysis(&vehicle, &mission, &options) {
+    eprintln!(
+        "energy-state analysis of {} ({}): the flight envelope, the time-scale tables and both paths",
+        vehicle.name,
+        problem.display()
+    );
+    let progress = Progress::new(ANALYSIS_STAGES.len(), "energy-state").ticking();
+    let mut started = 0;
+    let analysis = energy_state_analysis_reporting(&vehicle, &mission, &options, &mut |stage| {
+        if started > 0 {
+            progress.advance();
+        }
+        started += 1;
+        progress.step(stage);
+    });
+    drop(progress);
+    let result = match analysis {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -69,8 +85,7 @@ pub fn run(problem: &Path, output: Option<PathBuf>, plots: Option<PathBuf>) -> u
             return exit_code::OUTPUT_ERROR;
         }
     };
-    let tmp = output.with_extension("tmp");
-    if let Err(e) = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, &output)) {
+    if let Err(e) = ascent_problem::write_atomically(&output, text.as_bytes()) {
         eprintln!("error: cannot write {}: {e}", output.display());
         return exit_code::OUTPUT_ERROR;
     }

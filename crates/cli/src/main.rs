@@ -10,6 +10,7 @@ mod energy_state;
 mod exit_code;
 mod output_paths;
 mod plots;
+mod progress;
 mod solve;
 mod sweep;
 mod vehicle;
@@ -75,9 +76,10 @@ enum Command {
         /// Comma-separated problems: min-fuel, min-time.
         #[arg(long, default_value = "min-fuel,min-time")]
         problems: String,
-        /// Directory of ssto-min-fuel.json and ssto-min-time.json.
-        #[arg(long, default_value = "problems")]
-        problem_dir: PathBuf,
+        /// Directory of ssto-min-fuel.json and ssto-min-time.json [default: problems if it
+        /// holds them, else the copies compiled into the binary]
+        #[arg(long)]
+        problem_dir: Option<PathBuf>,
         /// Directory for comparison.json and the SVG figures.
         #[arg(long, default_value = "validation/report")]
         out: PathBuf,

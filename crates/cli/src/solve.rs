@@ -9,6 +9,7 @@ use ascent_shooting::solve;
 use clap::Args;
 
 use crate::exit_code::{of_status, BAD_INPUT, OUTPUT_ERROR};
+use crate::progress::Progress;
 
 /// Settings of `ascent solve` that take the place of the problem file's.
 #[derive(Args, Clone, Debug, Default)]
@@ -130,23 +131,45 @@ pub fn run(
             ascent_problem::Sense::Maximize => "-",
         };
         eprintln!(
-            "problem {} ({}): {} the objective; {} intervals, {:?} controls, {:?}; the log's objective column is {sign}objective / {:e}",
+            "problem {} ({}): {} the objective; {}; the log's objective column is {sign}objective / {:e}",
             compiled.name,
             path.display(),
             compiled.sense.as_str(),
-            t.intervals,
-            t.controls,
-            t.integrator,
+            t.describe(),
             compiled.problem.scaling.objective
         );
+        // what differs from the defaults, as IPOPT lists its user-set options
+        let recorded = overrides
+            .to_solve_overrides()
+            .map(|o| o.recorded())
+            .unwrap_or_default();
+        let mut set = compiled.options_set.clone();
+        set.extend(recorded.iter().map(|(k, v)| format!("--{k} {v}")));
+        eprintln!(
+            "options other than the defaults: {}",
+            if set.is_empty() {
+                "none".to_string()
+            } else {
+                set.join(", ")
+            }
+        );
     }
-    let mut stderr = std::io::stderr();
-    let solution = match solve(
+    // a refined solve shows a bar over its meshes (on a terminal), counted from the log's
+    // "mesh k: ..." lines; the iteration log is printed above it
+    let progress = match &compiled.options.refinement {
+        Some(r) => Progress::new(r.max_meshes, "mesh refinement").ticking(),
+        None => Progress::hidden(),
+    };
+    let mut log = progress.log_writer("mesh ");
+    let solved = solve(
         &compiled.problem,
         &compiled.guess,
         &compiled.options,
-        Some(&mut stderr),
-    ) {
+        Some(&mut log),
+    );
+    drop(log);
+    drop(progress);
+    let solution = match solved {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use ascent_sweep::{run_local, Shard, SweepFile, SweepPlan};
 
 use crate::exit_code::{BAD_INPUT, INTERRUPTED, OUTPUT_ERROR, SOME_CASES_FAILED, SUCCESS};
+use crate::progress::Progress;
 
 /// Runs the sweep file's cases (of one shard) on `jobs` threads; returns the exit code.
 pub fn run(path: &Path, jobs: usize, out: &Path, shard: Option<&str>, quiet: bool) -> u8 {
@@ -45,7 +46,19 @@ pub fn run(path: &Path, jobs: usize, out: &Path, shard: Option<&str>, quiet: boo
             out.display()
         );
     }
-    let run = match run_local(&plan, jobs, shard, Some(out), !quiet) {
+    let progress = if quiet {
+        Progress::hidden()
+    } else {
+        Progress::new(solves.len(), "sweep").ticking()
+    };
+    let log = |line: &str| {
+        progress.line(line);
+        progress.advance();
+    };
+    let log: Option<&(dyn Fn(&str) + Sync)> = if quiet { None } else { Some(&log) };
+    let run = run_local(&plan, jobs, shard, Some(out), log);
+    drop(progress);
+    let run = match run {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");

@@ -196,3 +196,49 @@ fn vehicle_problem_plots_include_altitude_against_velocity() {
         assert!(svg.contains("<svg"), "{f}");
     }
 }
+
+#[test]
+fn compare_runs_from_any_directory_on_its_compiled_in_problem_files() {
+    // from a directory with no problems/ folder, compare uses the copies of the repository's
+    // files compiled into the binary: its results equal those of the files, bit for bit
+    let elsewhere = std::env::temp_dir().join(format!("ascent-compare-cwd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&elsewhere);
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let embedded = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "compare",
+            "--problems",
+            "min-time",
+            "--out",
+            "out",
+            "--report",
+            "out/REPORT.md",
+        ])
+        .current_dir(&elsewhere)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&embedded.stderr);
+    assert_eq!(embedded.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("the problem files compiled into the binary"),
+        "{stderr}"
+    );
+    let from_files = elsewhere.join("from-files");
+    let files = ascent(&[
+        "compare",
+        "--problems",
+        "min-time",
+        "--problem-dir",
+        "problems",
+        "--out",
+        from_files.to_str().unwrap(),
+        "--report",
+        from_files.join("REPORT.md").to_str().unwrap(),
+    ]);
+    assert_eq!(files.status.code(), Some(0));
+    let read = |p: PathBuf| std::fs::read_to_string(p).unwrap();
+    assert_eq!(
+        read(elsewhere.join("out/comparison.json")),
+        read(from_files.join("comparison.json"))
+    );
+}

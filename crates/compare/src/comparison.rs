@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use ascent_energy_state::{
-    energy_state_analysis, paper_data, EnergyStateOptions, EnergyStateResult, Mission,
+    energy_state_analysis_reporting, paper_data, EnergyStateOptions, EnergyStateResult, Mission,
+    ANALYSIS_STAGES,
 };
 use ascent_shooting::{solve, InitialGuess, MeshRefinement, OcpSolution};
 use serde::Serialize;
 
-use crate::ssto_problem::{energy_state_guess, load_ssto_problem};
+use crate::ssto_problem::{energy_state_guess, load_embedded_ssto_problem, load_ssto_problem};
 use crate::trajectory_features::{
     final_climb, initial_segment, speed_leaving_floor, AscentSamples, FinalClimb, InitialSegment,
 };
@@ -52,8 +53,9 @@ impl ProblemKind {
 #[derive(Clone, Debug)]
 pub struct CompareOptions {
     /// Directory of `ssto-min-fuel.json` and `ssto-min-time.json` (the full-dynamic problems,
-    /// built-in vehicle; their vehicle is also the energy-state analysis's).
-    pub problem_dir: PathBuf,
+    /// built-in vehicle; their vehicle is also the energy-state analysis's); `None` for the
+    /// copies of the repository's files compiled into the binary.
+    pub problem_dir: Option<PathBuf>,
     /// The mission (the paper's by default); the problem files must fly the same.
     pub mission: Mission,
     /// Energy-state options.
@@ -73,7 +75,7 @@ impl CompareOptions {
     /// Both problems from the files in `problem_dir`, the paper's mission.
     pub fn new(problem_dir: impl Into<PathBuf>) -> Self {
         Self {
-            problem_dir: problem_dir.into(),
+            problem_dir: Some(problem_dir.into()),
             mission: Mission::default(),
             energy_state: EnergyStateOptions::default(),
             problems: vec![ProblemKind::MinFuel, ProblemKind::MinTime],
@@ -314,14 +316,61 @@ fn refine(
     })
 }
 
+/// What a running comparison reports as it goes (a command's log and progress bar), in
+/// this order: the energy-state stages, then per problem its solves and its refinement.
+#[derive(Clone, Copy, Debug)]
+pub enum ComparisonStep<'a> {
+    /// A stage of the energy-state analysis starts (one of [`ANALYSIS_STAGES`]).
+    EnergyStateStage(&'a str),
+    /// The energy-state analysis ended.
+    EnergyStateDone(&'a EnergyStateResult),
+    /// A full-dynamic solve of `problem` from the `guess` named starts.
+    SolveStarts {
+        problem: ProblemKind,
+        guess: &'a str,
+    },
+    /// That solve ended.
+    SolveDone {
+        problem: ProblemKind,
+        solve: &'a FullSolve,
+    },
+    /// The mesh refinement of `problem`'s reported solution starts.
+    RefinementStarts { problem: ProblemKind },
+    /// It ended.
+    RefinementDone {
+        problem: ProblemKind,
+        refined: &'a RefinedSolve,
+    },
+}
+
+impl CompareOptions {
+    /// The number of [`ComparisonStep`]s that start a step of work (energy-state stages,
+    /// solves, refinements): the length of a progress bar.
+    pub fn steps(&self) -> usize {
+        let per_problem = 2 + usize::from(self.refinement_tolerance.is_some());
+        ANALYSIS_STAGES.len() + per_problem * self.problems.len()
+    }
+}
+
 /// Runs the energy-state analysis and the full-dynamic solves.
 pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String> {
+    run_comparison_reporting(options, &mut |_| {})
+}
+
+/// [`run_comparison`], calling `report` at each [`ComparisonStep`] as it happens.
+pub fn run_comparison_reporting(
+    options: &CompareOptions,
+    report: &mut dyn FnMut(ComparisonStep),
+) -> Result<ComparisonRun, String> {
     let ssto: Vec<_> = options
         .problems
         .iter()
         .map(|kind| {
-            let file = options.problem_dir.join(kind.file_name());
-            load_ssto_problem(&file, &options.mission).map(|p| (*kind, p))
+            match &options.problem_dir {
+                Some(dir) => load_ssto_problem(&dir.join(kind.file_name()), &options.mission),
+                None => load_embedded_ssto_problem(&kind.file_name(), &options.mission),
+            }
+            .map(|p| (*kind, p))
         })
         .collect::<Result<_, _>>()?;
     let vehicle = ssto
@@ -336,9 +385,15 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
         ));
     }
     let start = Instant::now();
-    let es = energy_state_analysis(&vehicle, &options.mission, &options.energy_state)
-        .map_err(|e| format!("energy-state analysis: {e}"))?;
+    let es = energy_state_analysis_reporting(
+        &vehicle,
+        &options.mission,
+        &options.energy_state,
+        &mut |stage| report(ComparisonStep::EnergyStateStage(stage)),
+    )
+    .map_err(|e| format!("energy-state analysis: {e}"))?;
     let es_seconds = start.elapsed().as_secs_f64();
+    report(ComparisonStep::EnergyStateDone(&es));
     let paper = paper_data();
     let mut problems = Vec::new();
     let mut transcription = String::new();
@@ -346,10 +401,7 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
         let kind = *kind;
         let compiled = &ssto_problem.compiled;
         let t = &compiled.options.transcription;
-        transcription = format!(
-            "{} intervals, {:?} controls, {:?}",
-            t.intervals, t.controls, t.integrator
-        );
+        transcription = t.describe();
         let (path, es_guess, paper_es, paper_full) = match kind {
             ProblemKind::MinFuel => (
                 &es.min_fuel,
@@ -376,6 +428,10 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
         let mut full = Vec::new();
         let mut solutions = Vec::new();
         for (name, guess) in &guesses {
+            report(ComparisonStep::SolveStarts {
+                problem: kind,
+                guess: name,
+            });
             let t = Instant::now();
             let sol = solve(&compiled.problem, guess, &compiled.options, None)
                 .map_err(|e| format!("{} from the {name} guess: {e}", kind.name()))?;
@@ -385,6 +441,10 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
                 t.elapsed().as_secs_f64(),
                 options.mission.initial_weight_lb,
             ));
+            report(ComparisonStep::SolveDone {
+                problem: kind,
+                solve: full.last().expect("just pushed"),
+            });
             solutions.push(sol);
         }
         let objective = |f: &FullSolve| match kind {
@@ -408,16 +468,22 @@ pub fn run_comparison(options: &CompareOptions) -> Result<ComparisonRun, String>
             }
         });
         let refined = match (reported, options.refinement_tolerance) {
-            (Some(i), Some(tolerance)) => Some(
-                refine(
+            (Some(i), Some(tolerance)) => {
+                report(ComparisonStep::RefinementStarts { problem: kind });
+                let refined = refine(
                     compiled,
                     &solutions[i],
                     &full[i].guess,
                     tolerance,
                     options.mission.initial_weight_lb,
                 )
-                .map_err(|e| format!("{} refined from its solution: {e}", kind.name()))?,
-            ),
+                .map_err(|e| format!("{} refined from its solution: {e}", kind.name()))?;
+                report(ComparisonStep::RefinementDone {
+                    problem: kind,
+                    refined: &refined,
+                });
+                Some(refined)
+            }
             _ => None,
         };
         problems.push(ProblemComparison {

@@ -16,14 +16,17 @@ pub use calibration::{
     PEAK_AXIAL_ACCELERATION_G,
 };
 pub use comparison::{
-    run_comparison, CompareOptions, Comparison, ComparisonRun, Findings, FullSolve,
-    ProblemComparison, ProblemKind, RefinedMesh, RefinedSolve, SSTO_REFINEMENT_TOLERANCE,
+    run_comparison, run_comparison_reporting, CompareOptions, Comparison, ComparisonRun,
+    ComparisonStep, Findings, FullSolve, ProblemComparison, ProblemKind, RefinedMesh, RefinedSolve,
+    SSTO_REFINEMENT_TOLERANCE,
 };
 pub use figures::{
     altitude_velocity_figure, energy_state_polyline, time_history_figure, HistoryPanel,
 };
 pub use report::{write_outputs, WrittenFiles};
-pub use ssto_problem::{energy_state_guess, load_ssto_problem, SstoProblem};
+pub use ssto_problem::{
+    energy_state_guess, load_embedded_ssto_problem, load_ssto_problem, SstoProblem,
+};
 pub use trajectory_features::{
     final_climb, initial_segment, speed_leaving_floor, AscentSamples, FinalClimb, InitialSegment,
 };

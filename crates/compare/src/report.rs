@@ -160,10 +160,11 @@ fn timings_markdown(comparison: &Comparison, command: &str) -> String {
     r
 }
 
+/// [`ascent_problem::write_atomically`] (keeps an existing file's mode, owner and group) with
+/// the file named in the error.
 fn write_atomically(file: &Path, text: &str) -> Result<(), String> {
-    let tmp = file.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, file).map_err(|e| format!("cannot rename to {}: {e}", file.display()))
+    ascent_problem::write_atomically(file, text.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", file.display()))
 }
 
 /// Index of the axial-acceleration panel in [`history_panels`].

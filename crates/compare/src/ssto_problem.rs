@@ -7,7 +7,7 @@ use std::path::Path;
 use ascent_energy_state::{
     required_lift, solve_alpha_for_lift, AlphaSolution, InitialGuess as EnergyStateGuess, Mission,
 };
-use ascent_problem::{load_problem, CompiledProblem};
+use ascent_problem::{compile_problem, load_problem, parse_problem_value, CompiledProblem};
 use ascent_shooting::{Bounds, InitialGuess};
 use ascent_vehicle::VehicleParameters;
 
@@ -23,6 +23,54 @@ pub struct SstoProblem {
 /// `mission` (the same boundary conditions and altitude floor as the energy-state analysis).
 pub fn load_ssto_problem(file: &Path, mission: &Mission) -> Result<SstoProblem, String> {
     let compiled = load_problem(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    checked_ssto_problem(compiled, file, mission)
+}
+
+/// The repository's `problems/ssto-min-fuel.json` and `problems/ssto-min-time.json` and
+/// the vehicle file they name, compiled into the binary: `ascent compare` runs from any
+/// directory.
+const EMBEDDED_PROBLEMS: [(&str, &str); 2] = [
+    (
+        "ssto-min-fuel.json",
+        include_str!("../../../problems/ssto-min-fuel.json"),
+    ),
+    (
+        "ssto-min-time.json",
+        include_str!("../../../problems/ssto-min-time.json"),
+    ),
+];
+const EMBEDDED_VEHICLE_FILE: &str = "vehicles/generic-hypersonic.json";
+const EMBEDDED_VEHICLE: &str = include_str!("../../../problems/vehicles/generic-hypersonic.json");
+
+/// [`load_ssto_problem`] of the copy of `problems/FILE_NAME` compiled into the binary, its
+/// vehicle file inlined (the same numbers as the files of this version).
+pub fn load_embedded_ssto_problem(
+    file_name: &str,
+    mission: &Mission,
+) -> Result<SstoProblem, String> {
+    let label = Path::new("problems").join(file_name);
+    let text = EMBEDDED_PROBLEMS
+        .iter()
+        .find(|(name, _)| *name == file_name)
+        .map(|(_, text)| *text)
+        .ok_or_else(|| format!("no compiled-in problem {file_name}"))?;
+    let mut value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("{}: {e}", label.display()))?;
+    if value["model"]["parameters"] == EMBEDDED_VEHICLE_FILE {
+        value["model"]["parameters"] = serde_json::from_str(EMBEDDED_VEHICLE)
+            .map_err(|e| format!("{EMBEDDED_VEHICLE_FILE}: {e}"))?;
+    }
+    let compiled = parse_problem_value(value)
+        .and_then(|file| compile_problem(&file, Path::new(".")))
+        .map_err(|e| format!("{}: {e}", label.display()))?;
+    checked_ssto_problem(compiled, &label, mission)
+}
+
+fn checked_ssto_problem(
+    compiled: CompiledProblem,
+    file: &Path,
+    mission: &Mission,
+) -> Result<SstoProblem, String> {
     let vehicle = compiled.problem.model.vehicle.clone().ok_or_else(|| {
         format!(
             "{}: model.builtin must be \"generic-hypersonic-vehicle\" for the comparison",

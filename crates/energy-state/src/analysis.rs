@@ -40,14 +40,35 @@ pub struct EnergyStateResult {
     pub min_time_vs_paper: OutcomeComparison,
 }
 
+/// The stages of an analysis in the order they run, as named to the `stage` callback of
+/// [`energy_state_analysis_reporting`].
+pub const ANALYSIS_STAGES: [&str; 5] = [
+    "flight envelope",
+    "time-scale tables",
+    "minimum-fuel path",
+    "minimum-time path",
+    "initial guesses",
+];
+
 /// Runs the analysis for the scramjet vehicle `vehicle` (validated first).
 pub fn energy_state_analysis(
     vehicle: &VehicleParameters,
     mission: &Mission,
     options: &EnergyStateOptions,
 ) -> Result<EnergyStateResult, EnergyStateError> {
+    energy_state_analysis_reporting(vehicle, mission, options, &mut |_| {})
+}
+
+/// [`energy_state_analysis`], calling `stage` with each of [`ANALYSIS_STAGES`] as it starts
+/// (a command's progress).
+pub fn energy_state_analysis_reporting(
+    vehicle: &VehicleParameters,
+    mission: &Mission,
+    options: &EnergyStateOptions,
+    stage: &mut dyn FnMut(&str),
+) -> Result<EnergyStateResult, EnergyStateError> {
     vehicle.validate()?;
-    analyze(vehicle, &vehicle.name, mission, options)
+    analyze_reporting(vehicle, &vehicle.name, mission, options, stage)
 }
 
 /// Runs the analysis for any [`EnergyStateModel`].
@@ -57,16 +78,33 @@ pub fn analyze<M: EnergyStateModel>(
     mission: &Mission,
     options: &EnergyStateOptions,
 ) -> Result<EnergyStateResult, EnergyStateError> {
+    analyze_reporting(model, name, mission, options, &mut |_| {})
+}
+
+fn analyze_reporting<M: EnergyStateModel>(
+    model: &M,
+    name: &str,
+    mission: &Mission,
+    options: &EnergyStateOptions,
+    stage: &mut dyn FnMut(&str),
+) -> Result<EnergyStateResult, EnergyStateError> {
     mission.validate()?;
     options.validate()?;
+    stage(ANALYSIS_STAGES[0]);
     let envelope = flight_envelope(model, mission, options)?;
+    stage(ANALYSIS_STAGES[1]);
     let time_scale = time_scale_analysis(
         model,
         mission.energy_state_weight_lb,
         options.time_scale_phi,
     )?;
+    stage(ANALYSIS_STAGES[2]);
     let min_fuel = energy_state_path(model, mission, PathObjective::MinimumFuel, options)?;
+    stage(ANALYSIS_STAGES[3]);
     let min_time = energy_state_path(model, mission, PathObjective::MinimumTime, options)?;
+    stage(ANALYSIS_STAGES[4]);
+    let min_fuel_guess = initial_guess(model, &min_fuel, mission, options)?;
+    let min_time_guess = initial_guess(model, &min_time, mission, options)?;
     let paper = paper_data();
     let cmp = |p: &EnergyStatePath, es: (f64, f64), nlp: (f64, f64)| OutcomeComparison {
         fuel_lb: p.fuel_lb,
@@ -80,8 +118,8 @@ pub fn analyze<M: EnergyStateModel>(
         vehicle_name: name.to_string(),
         mission: mission.clone(),
         options: options.clone(),
-        min_fuel_guess: initial_guess(model, &min_fuel, mission, options)?,
-        min_time_guess: initial_guess(model, &min_time, mission, options)?,
+        min_fuel_guess,
+        min_time_guess,
         min_fuel_vs_paper: cmp(&min_fuel, paper.energy_state_min_fuel, paper.nlp_min_fuel),
         min_time_vs_paper: cmp(&min_time, paper.energy_state_min_time, paper.nlp_min_time),
         envelope,

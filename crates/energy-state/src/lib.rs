@@ -25,7 +25,8 @@ pub mod search;
 mod time_scale;
 
 pub use analysis::{
-    analyze, energy_state_analysis, time_scale_table_text, EnergyStateResult, OutcomeComparison,
+    analyze, energy_state_analysis, energy_state_analysis_reporting, time_scale_table_text,
+    EnergyStateResult, OutcomeComparison, ANALYSIS_STAGES,
 };
 pub use analysis_file::{analysis_from_file, analysis_from_value, AnalysisInput};
 pub use analytic::AnalyticVehicle;

@@ -68,6 +68,31 @@ pub struct CompiledProblem {
     pub boundary_constraints: Vec<String>,
     /// Number of 1-D and 2-D tables.
     pub tables: (usize, usize),
+    /// The file's `transcription` and `solver` keys whose values differ from the defaults,
+    /// as `section.key = value` in the file's words (the solve log's header).
+    pub options_set: Vec<String>,
+}
+
+/// The keys of `section` (a serialized `transcription` or `solver` section) whose values
+/// differ from `defaults`, as `name.key = value`; arrays longer than 4 as "[k values]".
+fn differing_keys<T: serde::Serialize>(name: &str, section: &T, defaults: &T) -> Vec<String> {
+    let (Ok(serde_json::Value::Object(set)), Ok(serde_json::Value::Object(default))) = (
+        serde_json::to_value(section),
+        serde_json::to_value(defaults),
+    ) else {
+        return Vec::new();
+    };
+    set.iter()
+        .filter(|(key, value)| default.get(*key) != Some(*value))
+        .map(|(key, value)| {
+            let text = match value {
+                serde_json::Value::Array(a) if a.len() > 4 => format!("[{} values]", a.len()),
+                serde_json::Value::String(s) => s.clone(),
+                v => v.to_string(),
+            };
+            format!("{name}.{key} = {text}")
+        })
+        .collect()
 }
 
 /// The built-in vehicle of `model`, if it names one: checks the name, loads the parameters
@@ -978,7 +1003,18 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             })
             .collect()
     };
+    let mut options_set = differing_keys(
+        "transcription",
+        &file.transcription,
+        &TranscriptionSpec::default(),
+    );
+    options_set.extend(differing_keys(
+        "solver",
+        &file.solver,
+        &SolverSpec::default(),
+    ));
     Ok(CompiledProblem {
+        options_set,
         name: file.name.clone(),
         problem,
         guess,

@@ -7,7 +7,7 @@ use std::fmt;
 
 use ascent_sqp::{Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions};
 use serde::de::{self, Deserializer, MapAccess, Visitor};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A whole problem file.
 #[derive(Clone, Debug, Deserialize)]
@@ -274,7 +274,7 @@ pub struct ConstraintSpec {
 }
 
 /// Control parameterization.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControlsSpec {
     /// Piecewise constant (default).
@@ -285,7 +285,7 @@ pub enum ControlsSpec {
 }
 
 /// Integrator on each shooting interval.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum IntegratorSpec {
     /// Classical RK4 with `steps` equal steps (default).
@@ -298,7 +298,7 @@ pub enum IntegratorSpec {
 }
 
 /// The `transcription` section.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TranscriptionSpec {
     /// Number of shooting intervals (default 50).
@@ -327,7 +327,7 @@ pub struct TranscriptionSpec {
 }
 
 /// The `transcription.refinement` section.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RefinementSpec {
     /// Largest error estimate allowed on any interval (dimensionless: state errors over the
@@ -367,7 +367,7 @@ impl Default for TranscriptionSpec {
 }
 
 /// Hessian mode of the SQP.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum HessianSpec {
     /// Exact Lagrangian Hessian, convexified (default).
@@ -379,7 +379,7 @@ pub enum HessianSpec {
 }
 
 /// Step-length rule of the SQP.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GlobalizationSpec {
     /// Filter line search (Waechter & Biegler), falling back to the merit search (default).
@@ -389,7 +389,7 @@ pub enum GlobalizationSpec {
 }
 
 /// Multiplier estimates of the first exact Hessian.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InitialMultipliersSpec {
     /// The identity-Hessian QP's multipliers.
@@ -399,7 +399,7 @@ pub enum InitialMultipliersSpec {
 }
 
 /// Reach of the Lagrangian Hessian's step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InertiaCorrectionSpec {
     /// In the local phase, shifts up to 1e-3, positive curvature along the step.
@@ -409,7 +409,7 @@ pub enum InertiaCorrectionSpec {
 }
 
 /// The `solver` section.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// Hessian mode (default exact).

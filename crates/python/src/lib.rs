@@ -11,7 +11,8 @@ use ascent_problem::{
 };
 use ascent_shooting::{FinalTime, OcpModel, Transcription};
 use ascent_sweep::{
-    run_local, solve_case, summary_csv, CaseOutcome, Shard, SweepCase, SweepFile, SweepPlan,
+    print_to_stderr, run_local, solve_case, summary_csv, CaseOutcome, Shard, SweepCase, SweepFile,
+    SweepPlan,
 };
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -360,6 +361,7 @@ fn run_sweep_local(
 ) -> PyResult<String> {
     let plan = plan_from(py, plan)?;
     let shard = shard.map(|(index, count)| Shard { index, count });
+    let log: Option<&(dyn Fn(&str) + Sync)> = if log { Some(&print_to_stderr) } else { None };
     let run = py.detach(|| run_local(&plan, jobs, shard, out_dir.map(Path::new), log));
     let run = run.map_err(PyOSError::new_err)?;
     serde_json::to_string(&run.outcomes).map_err(|e| PyRuntimeError::new_err(e.to_string()))

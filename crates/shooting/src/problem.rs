@@ -220,6 +220,32 @@ pub struct TranscriptionOptions {
 }
 
 impl TranscriptionOptions {
+    /// In words, for logs and reports: "50 intervals, piecewise-constant controls, RK4 with
+    /// 4 steps per interval" (", non-uniform grid" when `grid` is set).
+    pub fn describe(&self) -> String {
+        let controls = match self.controls {
+            ControlParameterization::PiecewiseConstant => "piecewise-constant",
+            ControlParameterization::PiecewiseLinear => "piecewise-linear",
+        };
+        let integrator = match &self.integrator {
+            Method::Rk4 { steps } => format!(
+                "RK4 with {steps} step{} per interval",
+                if *steps == 1 { "" } else { "s" }
+            ),
+            Method::Dopri5(a) => format!("DOPRI5 (rtol {:e}, atol {:e})", a.rtol, a.atol),
+            Method::Dop853(a) => format!("DOP853 (rtol {:e}, atol {:e})", a.rtol, a.atol),
+        };
+        format!(
+            "{} intervals{}, {controls} controls, {integrator}",
+            self.intervals,
+            if self.grid.is_empty() {
+                ""
+            } else {
+                " (non-uniform grid)"
+            }
+        )
+    }
+
     /// Normalized node times `tau_0 = 0 < tau_1 < ... < tau_N = 1` of the grid.
     pub fn node_fractions(&self) -> Vec<f64> {
         let n = self.intervals;

@@ -26,6 +26,7 @@ mod filter;
 mod interrupt;
 mod kkt;
 mod log;
+pub use log::scientific;
 mod merit;
 mod options;
 mod problem;

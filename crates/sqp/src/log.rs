@@ -5,8 +5,22 @@ use std::io::Write;
 use crate::result::IterationRecord;
 
 /// Column header of the iteration log.
+/// Labels right-aligned over their values, as in IPOPT's log.
 pub(crate) const HEADER: &str =
-    "iter    objective        inf_pr    inf_du    compl     alpha     penalty   qp_it  regul     info";
+    "iter         objective    inf_pr    inf_du     compl     alpha   penalty  qp_it     regul  info";
+
+/// `v` in scientific notation with `digits` after the point and a signed two-digit
+/// exponent, as IPOPT prints it: `1.00e+00`, `-1.26232475e+00`, `3.05e-06`.
+pub fn scientific(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$e}");
+    match s.split_once('e') {
+        Some((mantissa, exponent)) => {
+            let e: i32 = exponent.parse().unwrap_or(0);
+            format!("{mantissa}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+        }
+        None => s, // NaN, inf
+    }
+}
 
 /// Writes text to an optional sink, ignoring write errors (a broken log must not stop
 /// the solve).
@@ -54,14 +68,15 @@ pub(crate) fn format_record(r: &IterationRecord) -> String {
     if r.speculative_qp {
         info.push('c');
     }
+    let e2 = |v: f64| scientific(v, 2);
     if r.iteration == 0 {
         format!(
-            "{:4}  {:15.8e}  {:8.2e}  {:8.2e}  {:8.2e}  {:>8}  {:>8}  {:>5}  {:>8}",
+            "{:4}  {:>16}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:>5}  {:>8}",
             r.iteration,
-            r.objective,
-            r.constraint_violation,
-            r.stationarity,
-            r.complementarity,
+            scientific(r.objective, 8),
+            e2(r.constraint_violation),
+            e2(r.stationarity),
+            e2(r.complementarity),
             "-",
             "-",
             "-",
@@ -69,17 +84,34 @@ pub(crate) fn format_record(r: &IterationRecord) -> String {
         )
     } else {
         format!(
-            "{:4}  {:15.8e}  {:8.2e}  {:8.2e}  {:8.2e}  {:8.2e}  {:8.2e}  {:5}  {:8.2e}  {}",
+            "{:4}  {:>16}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:5}  {:>8}  {}",
             r.iteration,
-            r.objective,
-            r.constraint_violation,
-            r.stationarity,
-            r.complementarity,
-            r.step_length,
-            r.penalty,
+            scientific(r.objective, 8),
+            e2(r.constraint_violation),
+            e2(r.stationarity),
+            e2(r.complementarity),
+            e2(r.step_length),
+            e2(r.penalty),
             r.qp_iterations,
-            r.regularization,
+            e2(r.regularization),
             info
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scientific;
+
+    #[test]
+    fn numbers_are_printed_as_ipopt_prints_them() {
+        assert_eq!(scientific(1.0, 2), "1.00e+00");
+        assert_eq!(scientific(-1.262324751, 8), "-1.26232475e+00");
+        assert_eq!(scientific(3.05e-6, 2), "3.05e-06");
+        assert_eq!(scientific(1.5e123, 2), "1.50e+123");
+        assert_eq!(scientific(0.0, 2), "0.00e+00");
+        assert_eq!(scientific(f64::NAN, 2), "NaN");
+        // the text reads back as the number it rounds to
+        assert_eq!("-1.26232475e+00".parse::<f64>(), Ok(-1.26232475));
     }
 }

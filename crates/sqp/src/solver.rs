@@ -12,7 +12,7 @@ use crate::convexification::{
 };
 use crate::filter::{Acceptance, Filter};
 use crate::kkt::kkt_errors;
-use crate::log::{format_record, LogSink, HEADER};
+use crate::log::{format_record, scientific, LogSink, HEADER};
 use crate::merit::{merit, violation_l1, violation_max};
 use crate::options::{
     Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions,
@@ -227,13 +227,13 @@ impl<'a> Run<'a> {
                 st.hessian_pattern.len()
             ),
             format!(
-                "tolerances: constraint violation {:.1e}, stationarity {:.1e}, complementarity {:.1e}; acceptable {:.1e}, {:.1e}, {:.1e} for {} iterates; at most {} iterations",
-                o.primal_tolerance,
-                o.stationarity_tolerance,
-                o.complementarity_tolerance,
-                o.acceptable_primal_tolerance,
-                o.acceptable_stationarity_tolerance,
-                o.acceptable_complementarity_tolerance,
+                "tolerances: constraint violation {}, stationarity {}, complementarity {}; acceptable {}, {}, {} for {} iterates; at most {} iterations",
+                scientific(o.primal_tolerance, 1),
+                scientific(o.stationarity_tolerance, 1),
+                scientific(o.complementarity_tolerance, 1),
+                scientific(o.acceptable_primal_tolerance, 1),
+                scientific(o.acceptable_stationarity_tolerance, 1),
+                scientific(o.acceptable_complementarity_tolerance, 1),
                 o.acceptable_iterations,
                 o.max_iterations
             ),
@@ -691,16 +691,22 @@ impl<'a> Run<'a> {
                 String::new(),
                 format!("SQP status: {status} ({message})"),
                 format!(
-                    "iterations {}, objective {:.12e}, inf_pr {:.2e}, inf_du {:.2e}, compl {:.2e}",
+                    "iterations {}, objective (scaled, as minimized) {}, inf_pr {}, inf_du {}, compl {}",
                     history.len().saturating_sub(1),
-                    point.objective,
-                    kkt.primal_infeasibility,
-                    kkt.stationarity,
-                    kkt.complementarity
+                    scientific(point.objective, 12),
+                    scientific(kkt.primal_infeasibility, 2),
+                    scientific(kkt.stationarity, 2),
+                    scientific(kkt.complementarity, 2)
                 ),
                 format!(
-                    "time [s]: total {:.3e} = functions {:.3e} + derivatives {:.3e} + hessian {:.3e} + qp set-up {:.3e} + qp solve {:.3e} + line search {:.3e} (+ rest)",
-                    t.total, t.function_evaluations, t.derivatives, t.hessian, t.qp_setup, t.qp_solve, t.line_search
+                    "time [s]: total {} = functions {} + derivatives {} + hessian {} + qp set-up {} + qp solve {} + line search {} (+ rest)",
+                    scientific(t.total, 3),
+                    scientific(t.function_evaluations, 3),
+                    scientific(t.derivatives, 3),
+                    scientific(t.hessian, 3),
+                    scientific(t.qp_setup, 3),
+                    scientific(t.qp_solve, 3),
+                    scientific(t.line_search, 3)
                 ),
             ];
             for l in lines {

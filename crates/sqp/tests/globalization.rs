@@ -389,10 +389,10 @@ fn log_goes_to_the_sink_and_results_are_deterministic() {
         "{log}"
     );
     assert!(
-        log.contains("tolerances: constraint violation 1.0e-8"),
+        log.contains("tolerances: constraint violation 1.0e-08"),
         "{log}"
     );
-    assert!(log.contains("\niter    objective"), "{log}");
+    assert!(log.contains("\niter         objective    inf_pr"), "{log}");
     assert_eq!(
         log.lines()
             .filter(|l| l.trim_start().starts_with(char::is_numeric))

@@ -16,7 +16,7 @@ mod sweep_file;
 
 pub use case_solve::{solve_case, CaseOutcome};
 pub use json_pointer::set_pointer;
-pub use local_engine::{run_local, write_case_result, LocalRun};
+pub use local_engine::{print_to_stderr, run_local, write_case_result, LocalRun};
 pub use plan::{Shard, SweepCase, SweepPlan, WarmStart};
 pub use summary::summary_csv;
 pub use sweep_file::{SweepError, SweepFile};

@@ -39,16 +39,21 @@ struct Board {
     error: Option<String>,
 }
 
+/// The `log` of [`run_local`] that prints each line on stderr.
+pub fn print_to_stderr(line: &str) {
+    eprintln!("{line}");
+}
+
 /// Runs the cases of `shard` (all without one) on `jobs` threads. With `out_dir`, each
 /// member's result is written as it finishes and `summary.csv` at the end (also after an
-/// interrupt: cases not started are rows with status NotRun). `log` prints a line per case
-/// on stderr.
+/// interrupt: cases not started are rows with status NotRun). `log` is given a line per
+/// case as it ends ([`print_to_stderr`] prints it).
 pub fn run_local(
     plan: &SweepPlan,
     jobs: usize,
     shard: Option<Shard>,
     out_dir: Option<&Path>,
-    log: bool,
+    log: Option<&(dyn Fn(&str) + Sync)>,
 ) -> Result<LocalRun, String> {
     if let Some(dir) = out_dir {
         std::fs::create_dir_all(dir)
@@ -110,9 +115,9 @@ pub fn run_local(
             _ => Ok(()),
         };
         let mut b = board.lock().expect("no worker panics holding the board");
-        if log {
+        if let Some(log) = log {
             let done = b.outcomes.iter().filter(|o| o.is_some()).count() + 1;
-            eprintln!(
+            log(&format!(
                 "[{done}/{total}] {}{}: {}, {} iterations, objective {}, {:.2} s{}{}",
                 outcome.name,
                 if is_member[case] {
@@ -133,7 +138,7 @@ pub fn run_local(
                 } else {
                     ""
                 },
-            );
+            ));
         }
         b.starts[case] = Some(outcome.start_for_children(start));
         b.outcomes[case] = Some(outcome);

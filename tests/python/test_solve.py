@@ -50,6 +50,7 @@ def test_the_result_holds_numpy_arrays_by_name_with_units(root):
     assert set(r.states) == {"x", "y", "v"} and set(r.controls) == {"theta"}
     assert r.units == {"x": "ft", "y": "ft", "v": "ft/s", "theta": "rad"}
     assert r.times[0] == 0 and r.times[-1] == r.final_time
+    assert r.time_unit == "s"  # the file's time_unit
     # boundary values: start at rest at the origin, end at x = 1 ft
     assert r.states["x"][0] == 0 and abs(r.states["x"][-1] - 1) < 1e-8
     # energy: v^2 = 2 g y along the whole dense trajectory (the dynamics' first integral)

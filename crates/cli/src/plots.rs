@@ -3,6 +3,9 @@
 
 use std::path::Path;
 
+use ascent_energy_state::{
+    tick_label, CONDITIONS_GREEN, ENVELOPE_RED, FULL_SOLUTION_BLACK, NODES_ORANGE, PATH_BLUE,
+};
 use ascent_problem::{NamedUnit, ResultFile};
 use plotters::prelude::*;
 
@@ -21,10 +24,24 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// One panel per variable: the dense trajectory as a line, the node values as dots.
+/// The label of a time axis: `t [s]`, or a note where the problem file states no unit.
+fn time_axis(unit: &str) -> String {
+    if unit.is_empty() {
+        "t (unit not stated: set time_unit in the problem file)".into()
+    } else {
+        format!("t [{unit}]")
+    }
+}
+
+const DENSE_LABEL: &str = "dense re-integration from the node states";
+const NODES_LABEL: &str = "nodes (the NLP's values)";
+
+/// One panel per variable: the dense trajectory as a line, the node values as dots, with a
+/// legend in the first panel.
 fn panels(
     path: &Path,
     title: &str,
+    time_unit: &str,
     variables: &[NamedUnit],
     dense: &[(f64, Vec<f64>)],
     nodes: &[(f64, Vec<f64>)],
@@ -56,11 +73,31 @@ fn panels(
             .build_cartesian_2d(t0..t1, y0..y1)?;
         chart
             .configure_mesh()
-            .x_desc("t")
+            .x_desc(time_axis(time_unit))
             .y_desc(format!("{} [{}]", var.name, var.unit))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
-        chart.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))?;
-        chart.draw_series(dots.into_iter().map(|p| Circle::new(p, 2, RED.filled())))?;
+        let line = chart.draw_series(LineSeries::new(line, PATH_BLUE.stroke_width(2)))?;
+        if i == 0 {
+            line.label(DENSE_LABEL).legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], PATH_BLUE.stroke_width(2))
+            });
+        }
+        let dots = chart.draw_series(
+            dots.into_iter()
+                .map(|p| Circle::new(p, 2, NODES_ORANGE.filled())),
+        )?;
+        if i == 0 {
+            dots.label(NODES_LABEL)
+                .legend(|(x, y)| Circle::new((x + 9, y), 3, NODES_ORANGE.filled()));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()?;
+        }
     }
     root.present()?;
     Ok(())
@@ -90,9 +127,26 @@ fn altitude_velocity(path: &Path, title: &str, r: &ResultFile, h: usize, v: usiz
         .configure_mesh()
         .x_desc(format!("{} [{}]", r.states[v].name, r.states[v].unit))
         .y_desc(format!("{} [{}]", r.states[h].name, r.states[h].unit))
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()?;
-    chart.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))?;
-    chart.draw_series(dots.into_iter().map(|p| Circle::new(p, 2, RED.filled())))?;
+    chart
+        .draw_series(LineSeries::new(line, PATH_BLUE.stroke_width(2)))?
+        .label(DENSE_LABEL)
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PATH_BLUE.stroke_width(2)));
+    chart
+        .draw_series(
+            dots.into_iter()
+                .map(|p| Circle::new(p, 2, NODES_ORANGE.filled())),
+        )?
+        .label(NODES_LABEL)
+        .legend(|(x, y)| Circle::new((x + 9, y), 3, NODES_ORANGE.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
     root.present()?;
     Ok(())
 }
@@ -123,19 +177,19 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
     let series = [
         (
             "integration",
-            BLUE,
+            PATH_BLUE,
             rows.iter()
                 .map(|e| (mid(e), floor(e.integration)))
                 .collect::<Vec<_>>(),
         ),
         (
             "control",
-            RED,
+            NODES_ORANGE,
             rows.iter().map(|e| (mid(e), floor(e.control))).collect(),
         ),
         (
             "path",
-            GREEN,
+            CONDITIONS_GREEN,
             rows.iter().map(|e| (mid(e), floor(e.path))).collect(),
         ),
     ];
@@ -154,13 +208,18 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
         .build_cartesian_2d(t0..t1, (h0.max(FLOOR) * 0.8..h1 * 1.25).log_scale())?;
     chart
         .configure_mesh()
-        .x_desc("t (model time units)")
-        .y_desc("interval length (model time units)")
+        .x_desc(time_axis(&r.time_unit))
+        .y_desc(if r.time_unit.is_empty() {
+            "interval length".to_string()
+        } else {
+            format!("interval length [{}]", r.time_unit)
+        })
+        .x_label_formatter(&|v| tick_label(*v))
         .draw()?;
     chart.draw_series(
         lengths
             .into_iter()
-            .map(|p| Circle::new(p, 2, BLACK.filled())),
+            .map(|p| Circle::new(p, 2, FULL_SOLUTION_BLACK.filled())),
     )?;
     let all = series
         .iter()
@@ -178,8 +237,9 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
         .build_cartesian_2d(t0..t1, (e0 * 0.5..e1 * 2.0).log_scale())?;
     chart
         .configure_mesh()
-        .x_desc("t (model time units)")
+        .x_desc(time_axis(&r.time_unit))
         .y_desc("error (state scales)")
+        .x_label_formatter(&|v| tick_label(*v))
         .draw()?;
     for (name, color, points) in series {
         chart
@@ -195,10 +255,10 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
         chart
             .draw_series(LineSeries::new(
                 vec![(t0, tol), (t1, tol)],
-                BLACK.stroke_width(1),
+                ENVELOPE_RED.stroke_width(1),
             ))?
             .label(format!("tolerance {tol:e}"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], ENVELOPE_RED));
     }
     chart
         .configure_series_labels()
@@ -220,6 +280,7 @@ pub fn write_plots(dir: &Path, r: &ResultFile) -> PlotResult {
     panels(
         &dir.join("states.svg"),
         &title,
+        &r.time_unit,
         &r.states,
         &zip(&r.dense.times, &r.dense.states),
         &zip(&r.nodes.times, &r.nodes.states),
@@ -228,6 +289,7 @@ pub fn write_plots(dir: &Path, r: &ResultFile) -> PlotResult {
         panels(
             &dir.join("controls.svg"),
             &title,
+            &r.time_unit,
             &r.controls,
             &zip(&r.dense.times, &r.dense.controls),
             &zip(&r.nodes.times, &r.nodes.controls),

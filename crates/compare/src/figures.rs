@@ -5,7 +5,10 @@
 
 use std::path::Path;
 
-use ascent_energy_state::{contour_segments, EnergyStatePath, EnvelopeGrid};
+use ascent_energy_state::{
+    contour_segments, envelope_boundary, tick_label, EnergyStatePath, EnvelopeGrid,
+    CONSTANT_ENERGY_GREY, CONTOUR_SHADES, ENVELOPE_RED, FULL_SOLUTION_BLACK, PATH_BLUE,
+};
 use ascent_vehicle::constants::G0;
 use plotters::prelude::*;
 
@@ -65,8 +68,10 @@ pub fn altitude_velocity_figure(
         .build_cartesian_2d(vmin..vmax, hmin..hmax)?;
     chart
         .configure_mesh()
-        .x_desc("velocity V (ft/s)")
-        .y_desc("altitude h (ft)")
+        .x_desc("velocity V [ft/s]")
+        .y_desc("altitude h [ft]")
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .light_line_style(WHITE)
         .draw()?;
     // lines of constant energy height, E = h + V^2/(2 g0)
@@ -76,10 +81,13 @@ pub fn altitude_velocity_figure(
             .map(|v| (v, e - v * v / (2.0 * G0)))
             .filter(|&(_, h)| (hmin..=hmax).contains(&h))
             .collect();
-        chart.draw_series(LineSeries::new(
-            pts,
-            ShapeStyle::from(&BLACK.mix(0.25)).stroke_width(1),
-        ))?;
+        let s = chart.draw_series(LineSeries::new(pts, CONSTANT_ENERGY_GREY.stroke_width(1)))?;
+        if e == 1.0e6 {
+            s.label("constant energy height E = h + V^2/(2 g0), every 1e6 ft")
+                .legend(|(px, py)| {
+                    PathElement::new(vec![(px, py), (px + 18, py)], CONSTANT_ENERGY_GREY)
+                });
+        }
     }
     let x = &envelope.velocities_ft_per_s;
     let y = &envelope.altitudes_ft;
@@ -88,7 +96,7 @@ pub fn altitude_velocity_figure(
     let finite: Vec<f64> = field.iter().flatten().flatten().copied().collect();
     if let Some(top) = finite.iter().copied().reduce(f64::max) {
         for (i, level) in [0.2, 0.4, 0.6, 0.8].iter().map(|f| f * top).enumerate() {
-            let color = Palette99::pick(i + 2).mix(0.8);
+            let color = CONTOUR_SHADES[i % CONTOUR_SHADES.len()];
             for (a, b) in contour_segments(x, y, &field, level) {
                 chart.draw_series(LineSeries::new(
                     vec![a, b],
@@ -104,25 +112,28 @@ pub fn altitude_velocity_figure(
                 .legend(move |(px, py)| PathElement::new(vec![(px, py), (px + 18, py)], color));
         }
     }
-    // envelope boundary: the 0.5 level of the in-envelope indicator
-    let inside = envelope.field(|c| Some(if c.in_envelope { 1.0 } else { 0.0 }));
-    for (a, b) in contour_segments(x, y, &inside, 0.5) {
-        chart.draw_series(LineSeries::new(
-            vec![a, b],
-            ShapeStyle::from(&RED).stroke_width(2),
-        ))?;
+    // envelope boundary: drawn as every figure draws it (the best E-dot = 0 contour)
+    for (a, b) in envelope_boundary(envelope) {
+        chart.draw_series(LineSeries::new(vec![a, b], ENVELOPE_RED.stroke_width(2)))?;
     }
     chart
         .draw_series(std::iter::once(PathElement::new(
             vec![(vmin, hmin), (vmin, hmin)],
-            RED,
+            ENVELOPE_RED,
         )))?
-        .label("flight envelope boundary")
-        .legend(|(px, py)| PathElement::new(vec![(px, py), (px + 18, py)], RED.stroke_width(2)));
+        .label("flight envelope boundary (best E-dot = 0)")
+        .legend(|(px, py)| {
+            PathElement::new(vec![(px, py), (px + 18, py)], ENVELOPE_RED.stroke_width(2))
+        });
     chart
-        .draw_series(LineSeries::new(energy_state.to_vec(), BLUE.stroke_width(3)))?
+        .draw_series(LineSeries::new(
+            energy_state.to_vec(),
+            PATH_BLUE.stroke_width(3),
+        ))?
         .label("energy-state path")
-        .legend(|(px, py)| PathElement::new(vec![(px, py), (px + 18, py)], BLUE.stroke_width(3)));
+        .legend(|(px, py)| {
+            PathElement::new(vec![(px, py), (px + 18, py)], PATH_BLUE.stroke_width(3))
+        });
     let full_pts: Vec<(f64, f64)> = full
         .velocity
         .iter()
@@ -131,15 +142,23 @@ pub fn altitude_velocity_figure(
         .collect();
     let dashes = dashed(&full_pts, 12);
     for d in &dashes {
-        chart.draw_series(LineSeries::new(d.clone(), BLACK.stroke_width(3)))?;
+        chart.draw_series(LineSeries::new(
+            d.clone(),
+            FULL_SOLUTION_BLACK.stroke_width(3),
+        ))?;
     }
     chart
         .draw_series(std::iter::once(PathElement::new(
             vec![(vmin, hmin), (vmin, hmin)],
-            BLACK,
+            FULL_SOLUTION_BLACK,
         )))?
         .label("full-dynamic solution (dashed)")
-        .legend(|(px, py)| PathElement::new(vec![(px, py), (px + 8, py)], BLACK.stroke_width(3)));
+        .legend(|(px, py)| {
+            PathElement::new(
+                vec![(px, py), (px + 8, py)],
+                FULL_SOLUTION_BLACK.stroke_width(3),
+            )
+        });
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
@@ -205,13 +224,16 @@ pub fn time_history_figure(
             .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))?;
         chart
             .configure_mesh()
-            .x_desc("time (s)")
+            .x_desc("t [s]")
             .y_desc(panel.label.as_str())
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .light_line_style(WHITE)
             .draw()?;
+        // the full-dynamic solution's colour, as in the altitude-velocity figures
         chart.draw_series(LineSeries::new(
             time.iter().copied().zip(panel.values.iter().copied()),
-            BLUE.stroke_width(2),
+            FULL_SOLUTION_BLACK.stroke_width(2),
         ))?;
     }
     root.present()?;

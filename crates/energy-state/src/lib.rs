@@ -14,6 +14,7 @@ mod analytic;
 mod envelope;
 mod equilibrium;
 mod error;
+mod figure_style;
 mod initial_guess;
 mod mission;
 mod model;
@@ -36,6 +37,10 @@ pub use equilibrium::{
     EquilibriumPoint,
 };
 pub use error::EnergyStateError;
+pub use figure_style::{
+    envelope_boundary, tick_label, CONDITIONS_GREEN, CONSTANT_ENERGY_GREY, CONTOUR_SHADES,
+    ENVELOPE_RED, FULL_SOLUTION_BLACK, NODES_ORANGE, PATH_BLUE,
+};
 pub use initial_guess::{initial_guess, zoom_duration, GuessSegment, InitialGuess, ZoomStart};
 pub use mission::{EnergyStateOptions, EnvelopeOptions, Mission, WeightMode};
 pub use model::{flight_path_angle_rate, required_lift, EnergyStateModel, PointForces};

@@ -8,6 +8,7 @@
 
 use crate::analysis::EnergyStateResult;
 use crate::envelope::{contour_segments, EnvelopeGrid};
+
 use crate::error::EnergyStateError;
 use crate::initial_guess::InitialGuess;
 use crate::path::EnergyStatePath;
@@ -16,10 +17,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-const RED: RGBColor = RGBColor(214, 39, 40);
-const BLUE: RGBColor = RGBColor(31, 119, 180);
-const GREEN: RGBColor = RGBColor(44, 160, 44);
-const GREY: RGBColor = RGBColor(150, 150, 150);
+use crate::figure_style::{
+    envelope_boundary, tick_label, CONDITIONS_GREEN, CONSTANT_ENERGY_GREY, CONTOUR_SHADES,
+    ENVELOPE_RED, PATH_BLUE,
+};
 
 type PlotResult<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -138,8 +139,10 @@ fn envelope_plot(
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .x_desc("V (ft/s)")
-        .y_desc("h (ft)")
+        .x_desc("V [ft/s]")
+        .y_desc("h [ft]")
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()?;
     // Lines of constant energy height.
     for k in 1..=10 {
@@ -150,7 +153,16 @@ fn envelope_plot(
             .map(|h| ((2.0 * G0 * (e - h)).sqrt(), h))
             .filter(|&(v, _)| v >= x0 && v <= x1)
             .collect();
-        chart.draw_series(LineSeries::new(pts, GREY.stroke_width(1)))?;
+        let s = chart.draw_series(LineSeries::new(pts, CONSTANT_ENERGY_GREY.stroke_width(1)))?;
+        if k == 1 {
+            s.label("constant energy height E = h + V^2/(2 g0), every 1e6 ft")
+                .legend(|(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 20, y)],
+                        CONSTANT_ENERGY_GREY.stroke_width(1),
+                    )
+                });
+        }
     }
     // Contours of the field.
     let values = env.field(field);
@@ -176,26 +188,27 @@ fn envelope_plot(
     let mut first = true;
     for level in levels {
         let segs = contour_segments(&env.velocities_ft_per_s, &env.altitudes_ft, &values, level);
-        let s = chart.draw_series(
-            segs.into_iter()
-                .map(|(a, b)| PathElement::new(vec![a, b], BLUE.stroke_width(1))),
-        )?;
+        let s =
+            chart
+                .draw_series(segs.into_iter().map(|(a, b)| {
+                    PathElement::new(vec![a, b], CONTOUR_SHADES[0].stroke_width(1))
+                }))?;
         if first {
-            s.label(description.clone())
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(1)));
+            s.label(description.clone()).legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], CONTOUR_SHADES[0].stroke_width(1))
+            });
             first = false;
         }
     }
     // Envelope boundary: best E-dot = 0.
-    let rate = env.field(|c| c.max_energy_rate_ft_per_s);
-    let segs = contour_segments(&env.velocities_ft_per_s, &env.altitudes_ft, &rate, 0.0);
     chart
         .draw_series(
-            segs.into_iter()
-                .map(|(a, b)| PathElement::new(vec![a, b], BLACK.stroke_width(3))),
+            envelope_boundary(env)
+                .into_iter()
+                .map(|(a, b)| PathElement::new(vec![a, b], ENVELOPE_RED.stroke_width(2))),
         )?
-        .label("envelope boundary (E-dot = 0, best phi)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(3)));
+        .label("flight envelope boundary (best E-dot = 0)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ENVELOPE_RED.stroke_width(2)));
     // The path and its zooms.
     let zoom_curve = |e: f64, ha: f64, hb: f64| -> Vec<(f64, f64)> {
         (0..=30)
@@ -218,9 +231,9 @@ fn envelope_plot(
         ));
     }
     chart
-        .draw_series(LineSeries::new(track, RED.stroke_width(3)))?
+        .draw_series(LineSeries::new(track, PATH_BLUE.stroke_width(3)))?
         .label("energy-state path (with constant-energy zooms)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PATH_BLUE.stroke_width(3)));
     let ends = [
         (z.from_velocity_ft_per_s, z.from_altitude_ft),
         path.final_zoom.map_or((f64::NAN, f64::NAN), |z| {
@@ -231,10 +244,10 @@ fn envelope_plot(
         .draw_series(
             ends.iter()
                 .filter(|p| p.0.is_finite())
-                .map(|&p| Circle::new(p, 6, GREEN.filled())),
+                .map(|&p| Circle::new(p, 6, CONDITIONS_GREEN.filled())),
         )?
         .label("initial and final conditions")
-        .legend(|(x, y)| Circle::new((x + 10, y), 5, GREEN.filled()));
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, CONDITIONS_GREEN.filled()));
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
@@ -282,6 +295,8 @@ where
         .light_line_style(WHITE)
         .x_desc(x_label)
         .y_desc(y_label)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()?;
     chart.draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))?;
     Ok(())
@@ -301,29 +316,41 @@ fn time_histories(file: &Path, path: &EnergyStatePath, what: &str) -> PlotResult
     let col = |f: &dyn Fn(&crate::path::PathRow) -> f64| -> Vec<(f64, f64)> {
         path.rows.iter().map(|r| (r.time_s, f(r))).collect()
     };
-    panel(&areas[0], "t (s)", "h (ft)", &col(&|r| r.altitude_ft), BLUE)?;
+    panel(
+        &areas[0],
+        "t [s]",
+        "h [ft]",
+        &col(&|r| r.altitude_ft),
+        PATH_BLUE,
+    )?;
     panel(
         &areas[1],
-        "t (s)",
-        "V (ft/s)",
+        "t [s]",
+        "V [ft/s]",
         &col(&|r| r.velocity_ft_per_s),
-        BLUE,
+        PATH_BLUE,
     )?;
     panel(
         &areas[2],
-        "t (s)",
-        "alpha (rad)",
+        "t [s]",
+        "alpha [rad]",
         &col(&|r| r.alpha_rad),
-        RED,
+        PATH_BLUE,
     )?;
-    panel(&areas[3], "t (s)", "phi", &col(&|r| r.phi), RED)?;
-    panel(&areas[4], "t (s)", "W (lb)", &col(&|r| r.weight_lb), GREEN)?;
+    panel(&areas[3], "t [s]", "phi [1]", &col(&|r| r.phi), PATH_BLUE)?;
+    panel(
+        &areas[4],
+        "t [s]",
+        "W [lb]",
+        &col(&|r| r.weight_lb),
+        PATH_BLUE,
+    )?;
     panel(
         &areas[5],
-        "t (s)",
-        "(T-D)/W (g)",
+        "t [s]",
+        "(T - D)/W [g]",
         &col(&|r| r.axial_acceleration_g),
-        GREEN,
+        PATH_BLUE,
     )?;
     root.present()?;
     Ok(())
@@ -340,22 +367,34 @@ fn guess_plot(file: &Path, g: &InitialGuess, what: &str) -> PlotResult<()> {
     let zip = |v: &Vec<f64>| -> Vec<(f64, f64)> {
         g.time_s.iter().copied().zip(v.iter().copied()).collect()
     };
-    panel(&areas[0], "t (s)", "h (ft)", &zip(&g.altitude_ft), BLUE)?;
+    panel(
+        &areas[0],
+        "t [s]",
+        "h [ft]",
+        &zip(&g.altitude_ft),
+        PATH_BLUE,
+    )?;
     panel(
         &areas[1],
-        "t (s)",
-        "V (ft/s)",
+        "t [s]",
+        "V [ft/s]",
         &zip(&g.velocity_ft_per_s),
-        BLUE,
+        PATH_BLUE,
     )?;
     panel(
         &areas[2],
-        "t (s)",
-        "gamma (rad)",
+        "t [s]",
+        "gamma [rad]",
         &zip(&g.flight_path_angle_rad),
-        RED,
+        PATH_BLUE,
     )?;
-    panel(&areas[3], "t (s)", "alpha (rad)", &zip(&g.alpha_rad), RED)?;
+    panel(
+        &areas[3],
+        "t [s]",
+        "alpha [rad]",
+        &zip(&g.alpha_rad),
+        PATH_BLUE,
+    )?;
     root.present()?;
     Ok(())
 }

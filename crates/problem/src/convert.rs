@@ -68,6 +68,9 @@ pub struct CompiledProblem {
     pub boundary_constraints: Vec<String>,
     /// Number of 1-D and 2-D tables.
     pub tables: (usize, usize),
+    /// Unit of time (the file's `time_unit`; "s" for the built-in vehicle; empty when the
+    /// file does not state it).
+    pub time_unit: String,
     /// The file's `transcription` and `solver` keys whose values differ from the defaults,
     /// as `section.key = value` in the file's words (the solve log's header).
     pub options_set: Vec<String>,
@@ -1013,8 +1016,14 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
         &file.solver,
         &SolverSpec::default(),
     ));
+    let time_unit = match (&file.time_unit, model.builtin.is_some()) {
+        (Some(unit), _) => unit.clone(),
+        (None, true) => "s".to_string(),
+        (None, false) => String::new(),
+    };
     Ok(CompiledProblem {
         options_set,
+        time_unit,
         name: file.name.clone(),
         problem,
         guess,

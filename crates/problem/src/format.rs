@@ -32,6 +32,10 @@ pub struct ProblemFile {
     pub final_conditions: BTreeMap<String, Condition>,
     /// Final time: a number (fixed) or `{lower, upper, guess}` (free).
     pub final_time: FinalTimeSpec,
+    /// Unit of the time t and the final time (e.g. "s"; "1" for a dimensionless model;
+    /// default "s" for the built-in vehicle, else unstated).
+    #[serde(default)]
+    pub time_unit: Option<String>,
     /// `{"minimize": expr}` or `{"maximize": expr}`.
     pub objective: ObjectiveSpec,
     /// Path constraints, enforced at every node.

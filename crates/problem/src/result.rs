@@ -238,8 +238,12 @@ pub struct ResultFile {
     pub sense: String,
     /// The objective as the user wrote it (the maximized value for maximize).
     pub objective: Option<f64>,
-    /// Final time (model time units).
+    /// Final time (in `time_unit`).
     pub final_time: f64,
+    /// Unit of every time in the file (`final_time`, the sample and interval times); empty
+    /// when the problem file does not state it.
+    #[serde(default)]
+    pub time_unit: String,
     /// The optimal static parameters by name, each in the unit of its
     /// `model.static_parameters` entry (listed in `static_parameter_units`); empty without
     /// static parameters.
@@ -338,6 +342,7 @@ impl ResultFile {
             sense: problem.sense.as_str().into(),
             objective: finite(objective),
             final_time: solution.final_time,
+            time_unit: problem.time_unit.clone(),
             static_parameters: problem
                 .parameters
                 .iter()

@@ -75,7 +75,9 @@ class Result:
         sense: ``"minimize"`` or ``"maximize"``.
         objective: the objective as the problem states it (the maximized value for
             ``maximize``), in the unit of the objective's expression; None if not finite.
-        final_time: final time, in the model's time unit.
+        final_time: final time, in ``time_unit``.
+        time_unit: unit of every time (final time, sample times), from the problem file's
+            ``time_unit`` (``"s"`` for the built-in vehicle; ``""`` when not stated).
         iterations: SQP iterations.
         solve_seconds: wall-clock seconds of the solve (s).
         static_parameters: name -> optimal value, in the unit of its declaration.
@@ -105,6 +107,7 @@ class Result:
         self.sense: str = d["sense"]
         self.objective: Optional[float] = d["objective"]
         self.final_time: float = d["final_time"]
+        self.time_unit: str = d.get("time_unit", "")
         self.iterations: int = d["iterations"]
         self.solve_seconds: float = d["solve_seconds"]
         self.static_parameters: Dict[str, Optional[float]] = dict(d.get("static_parameters", {}))

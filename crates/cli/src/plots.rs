@@ -6,7 +6,7 @@ use std::path::Path;
 use ascent_energy_state::{
     tick_label, CONDITIONS_GREEN, ENVELOPE_RED, FULL_SOLUTION_BLACK, NODES_ORANGE, PATH_BLUE,
 };
-use ascent_problem::{NamedUnit, ResultFile};
+use ascent_problem::{display_factor, NamedUnit, ResultFile};
 use plotters::prelude::*;
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
@@ -33,6 +33,15 @@ fn time_axis(unit: &str) -> String {
     }
 }
 
+/// The unit a variable is drawn in (its `display_unit`, else its unit) and the factor from
+/// its unit to that one.
+fn shown_unit(var: &NamedUnit) -> (&str, f64) {
+    match &var.display_unit {
+        Some(d) => (d, display_factor(&var.unit, d).unwrap_or(1.0)),
+        None => (&var.unit, 1.0),
+    }
+}
+
 const DENSE_LABEL: &str = "dense re-integration from the node states";
 const NODES_LABEL: &str = "nodes (the NLP's values)";
 
@@ -51,9 +60,10 @@ fn panels(
     root.fill(&WHITE)?;
     let areas = root.split_evenly((n, 1));
     for (i, (area, var)) in areas.iter().zip(variables).enumerate() {
+        let (unit, factor) = shown_unit(var);
         let pick = |s: &[(f64, Vec<f64>)]| -> Vec<(f64, f64)> {
             s.iter()
-                .filter_map(|(t, v)| v.get(i).map(|x| (*t, *x)))
+                .filter_map(|(t, v)| v.get(i).map(|x| (*t, factor * *x)))
                 .filter(|(t, x)| t.is_finite() && x.is_finite())
                 .collect()
         };
@@ -74,7 +84,7 @@ fn panels(
         chart
             .configure_mesh()
             .x_desc(time_axis(time_unit))
-            .y_desc(format!("{} [{}]", var.name, var.unit))
+            .y_desc(format!("{} [{unit}]", var.name))
             .x_label_formatter(&|v| tick_label(*v))
             .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
@@ -106,9 +116,11 @@ fn panels(
 /// Altitude against speed (the vehicle problems' trajectory plot): the dense trajectory as a
 /// line, the nodes as dots.
 fn altitude_velocity(path: &Path, title: &str, r: &ResultFile, h: usize, v: usize) -> PlotResult {
+    let ((v_unit, v_factor), (h_unit, h_factor)) =
+        (shown_unit(&r.states[v]), shown_unit(&r.states[h]));
     let pick = |s: &[Vec<f64>]| -> Vec<(f64, f64)> {
         s.iter()
-            .map(|x| (x[v], x[h]))
+            .map(|x| (v_factor * x[v], h_factor * x[h]))
             .filter(|(a, b)| a.is_finite() && b.is_finite())
             .collect()
     };
@@ -125,8 +137,8 @@ fn altitude_velocity(path: &Path, title: &str, r: &ResultFile, h: usize, v: usiz
         .build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
-        .x_desc(format!("{} [{}]", r.states[v].name, r.states[v].unit))
-        .y_desc(format!("{} [{}]", r.states[h].name, r.states[h].unit))
+        .x_desc(format!("{} [{v_unit}]", r.states[v].name))
+        .y_desc(format!("{} [{h_unit}]", r.states[h].name))
         .x_label_formatter(&|v| tick_label(*v))
         .y_label_formatter(&|v| tick_label(*v))
         .draw()?;

@@ -156,3 +156,56 @@ fn energy_state_figures_use_the_shared_colours_and_name_every_line() {
         assert_tick_labels(&dir.join("plots").join(name));
     }
 }
+
+#[test]
+fn a_display_unit_draws_radians_in_degrees_and_a_wrong_one_is_bad_input() {
+    let dir = scratch("figures", "display-unit");
+    let text =
+        std::fs::read_to_string(root().join("problems/benchmarks/brachistochrone.json")).unwrap();
+    let mut file: serde_json::Value = serde_json::from_str(&text).unwrap();
+    file["model"]["controls"][0]["display_unit"] = "deg".into();
+    let p = dir.join("p.json");
+    std::fs::write(&p, file.to_string()).unwrap();
+    let out = ascent(&[
+        "solve",
+        p.to_str().unwrap(),
+        "-o",
+        dir.join("r.json").to_str().unwrap(),
+        "--plots",
+        dir.join("plots").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r.json")).unwrap()).unwrap();
+    assert_eq!(result["controls"][0]["unit"], "rad");
+    assert_eq!(result["controls"][0]["display_unit"], "deg");
+    // the result keeps radians: theta runs from 0 to about pi/2 (the optimal slide ends
+    // near horizontal), so in degrees the axis reaches beyond 50
+    let theta_max = result["nodes"]["controls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| u[0].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(theta_max < 2.0, "radians in the result: {theta_max}");
+    let t = texts(&dir.join("plots/controls.svg"));
+    assert!(t.iter().any(|x| x == "theta [deg]"), "{t:?}");
+    let largest_tick = t
+        .iter()
+        .filter_map(|x| x.replace(',', "").parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    assert!(
+        largest_tick > 50.0 && largest_tick < 200.0,
+        "ticks in degrees: {largest_tick}"
+    );
+
+    file["model"]["controls"][0]["display_unit"] = "ft".into();
+    std::fs::write(&p, file.to_string()).unwrap();
+    let out = ascent(&["check", p.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("model.controls[0].display_unit: cannot show 'rad' in 'ft'; 'rad' can be shown in 'deg'"),
+        "{stderr}"
+    );
+}

@@ -12,6 +12,7 @@ use ascent_shooting::{
 use ascent_sqp::{Globalization, HessianMode, InertiaCorrection, InitialMultipliers, SqpOptions};
 
 use crate::compile::{Compiler, Names, TableRef, RESERVED};
+use crate::display_unit::check_display_unit;
 use crate::error::{with_column, InputError};
 use crate::evaluation_error::ExpressionLabels;
 use crate::expression::{parse, BinaryOp, Expr};
@@ -990,9 +991,19 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             parameter: parameter_scale,
         },
     };
+    for (list, kind) in [(&model.states, "states"), (&model.controls, "controls")] {
+        for (i, v) in list.iter().enumerate() {
+            check_display_unit(
+                &format!("model.{kind}[{i}]"),
+                &v.unit,
+                v.display_unit.as_deref(),
+            )?;
+        }
+    }
     let unit = |v: &VariableSpec| NamedUnit {
         name: v.name.clone(),
         unit: v.unit.clone(),
+        display_unit: v.display_unit.clone(),
     };
     let named = |list: &[ConstraintSpec], prefix: &str| -> Vec<String> {
         list.iter()
@@ -1037,12 +1048,14 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
             .map(|p| NamedUnit {
                 name: p.name.clone(),
                 unit: p.unit.clone(),
+                display_unit: None,
             })
             .collect(),
         definitions: (model.definitions.iter())
             .map(|d| NamedUnit {
                 name: d.name.clone(),
                 unit: d.unit.clone(),
+                display_unit: None,
             })
             .collect(),
         path_constraints: (named(&file.path_constraints, "path_constraints").into_iter())

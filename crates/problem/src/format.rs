@@ -116,6 +116,10 @@ pub struct VariableSpec {
     /// Scale (default max(|lower|, |upper|) when both are finite, else 1).
     #[serde(default)]
     pub scale: Option<f64>,
+    /// Unit the plots show it in (e.g. "deg" for a "rad" variable; the model, the solver and
+    /// the result keep `unit`; conversions: docs/problem-format.md).
+    #[serde(default)]
+    pub display_unit: Option<String>,
 }
 
 /// A static (constant) optimization parameter.

@@ -16,6 +16,7 @@
 mod bundle;
 pub mod compile;
 mod convert;
+mod display_unit;
 mod error;
 mod evaluation_error;
 pub mod expression;
@@ -32,6 +33,7 @@ pub use convert::{
     compile_problem, load_problem, load_problem_edited, load_problem_value, parse_problem_file,
     parse_problem_value, CompiledProblem, Sense,
 };
+pub use display_unit::{display_factor, DISPLAY_CONVERSIONS};
 pub use error::InputError;
 pub use evaluation_error::ExpressionLabels;
 pub use format::{GuessMethod, ProblemFile};

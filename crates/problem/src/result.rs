@@ -16,6 +16,9 @@ pub struct NamedUnit {
     pub name: String,
     /// Unit as in the problem file.
     pub unit: String,
+    /// The unit the plots show it in (`display_unit` of a state or control), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub display_unit: Option<String>,
 }
 
 /// A path constraint as results report it.

@@ -143,7 +143,22 @@ pub fn run(
             .to_solve_overrides()
             .map(|o| o.recorded())
             .unwrap_or_default();
-        let mut set = compiled.options_set.clone();
+        // a command-line override replaces the file's key (the file was edited with it)
+        let replaced = |key: &str| match key {
+            "intervals" => "transcription.intervals",
+            "refine" => "transcription.refinement",
+            "max-iterations" => "solver.max_iterations",
+            "tolerance" => "solver.tolerance",
+            "verbosity" => "solver.verbosity",
+            _ => "",
+        };
+        let mut set: Vec<String> = (compiled.options_set.iter())
+            .filter(|o| {
+                let key = o.split(" = ").next().unwrap_or("");
+                !recorded.keys().any(|k| replaced(k) == key)
+            })
+            .cloned()
+            .collect();
         set.extend(recorded.iter().map(|(k, v)| format!("--{k} {v}")));
         eprintln!(
             "options other than the defaults: {}",

@@ -144,3 +144,71 @@ fn bad_override_values_are_refused_before_any_work() {
         assert!(!out.exists(), "{args:?}: no result for refused input");
     }
 }
+
+#[test]
+fn the_log_header_lists_the_options_set_and_the_log_prints_numbers_as_ipopt_does() {
+    let d = scratch("header");
+    let out = ascent_solve(
+        "problems/benchmarks/goddard.json",
+        &d.join("r.json"),
+        &["--intervals", "60"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    // the file sets max_iterations; the command line sets the intervals
+    assert!(
+        lines[0]
+            .contains("60 intervals, piecewise-constant controls, RK4 with 4 steps per interval")
+            && lines[0].contains("the log's objective column is -objective / 1e0"),
+        "{}",
+        lines[0]
+    );
+    assert_eq!(
+        lines[1],
+        "options other than the defaults: solver.max_iterations = 300, --intervals 60"
+    );
+    assert!(
+        lines[2].starts_with("NLP: 304 variables, 240 constraints"),
+        "{}",
+        lines[2]
+    );
+    // every iteration line: objective with 8 digits, the rest with 2, signed 2-digit exponents
+    let scientific = |s: &str, digits: usize| {
+        let (mantissa, exponent) = s.split_once('e').unwrap_or(("", ""));
+        let (whole, fraction) = mantissa
+            .trim_start_matches('-')
+            .split_once('.')
+            .unwrap_or(("", ""));
+        whole.len() == 1
+            && fraction.len() == digits
+            && (exponent.starts_with('+') || exponent.starts_with('-'))
+            && exponent.len() == 3
+    };
+    let iterations: Vec<&&str> = lines
+        .iter()
+        .filter(|l| l.trim_start().starts_with(char::is_numeric) && !l.contains(':'))
+        .collect();
+    assert!(iterations.len() > 3, "{stderr}");
+    for l in iterations {
+        let cols: Vec<&str> = l.split_whitespace().collect();
+        assert!(scientific(cols[1], 8), "{l}");
+        assert!(cols[2..5].iter().all(|c| scientific(c, 2)), "{l}");
+    }
+    // the defaults alone: "none"
+    let text =
+        std::fs::read_to_string(root().join("problems/benchmarks/brachistochrone.json")).unwrap();
+    let mut file: Value = serde_json::from_str(&text).unwrap();
+    let top = file.as_object_mut().unwrap();
+    top.remove("solver");
+    top.insert("transcription".into(), serde_json::json!({"intervals": 50}));
+    let p = d.join("defaults.json");
+    std::fs::write(&p, file.to_string()).unwrap();
+    let plain = ascent_solve(p.to_str().unwrap(), &d.join("b.json"), &[]);
+    let stderr = String::from_utf8_lossy(&plain.stderr);
+    assert_eq!(plain.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("\noptions other than the defaults: none\n"),
+        "{stderr}"
+    );
+}

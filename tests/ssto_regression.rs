@@ -153,6 +153,7 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
         }
     }
     let (a, b) = (write(comparison, "run"), write(&slower, "slower"));
+    report_holds_the_runs_numbers(&a.0, comparison);
     assert_eq!(a.0, b.0, "REPORT.md depends on the timings");
     assert_eq!(a.1, b.1, "comparison.json depends on the timings");
     assert_ne!(a.2, b.2, "timings.md holds the timings");
@@ -167,3 +168,67 @@ const UNMET_CALIBRATION_TARGETS: [&str; 4] = [
     "envelope points inside",
     "Table 3: t_W > t_E except at point 7",
 ];
+
+const PAPER_RESULTS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../validation/reference/paper-reported-results.json"
+);
+
+/// The report's "Fuel and time" table holds this run's numbers (energy-state path and
+/// reported full solution, rounded as printed) and the paper's, read here from
+/// validation/reference/paper-reported-results.json, with the differences computed from
+/// them.
+fn report_holds_the_runs_numbers(report: &str, comparison: &ascent_compare::Comparison) {
+    let paper: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(PAPER_RESULTS).unwrap()).unwrap();
+    let table: Vec<Vec<&str>> = report
+        .split("## Fuel and time")
+        .nth(1)
+        .expect("a Fuel and time section")
+        .lines()
+        .skip_while(|l| !l.starts_with("| problem"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(table.len(), 2 * comparison.problems.len(), "{table:?}");
+    for p in &comparison.problems {
+        let key = match p.problem.name() {
+            "min-fuel" => "min_fuel",
+            _ => "min_time",
+        };
+        let full = p.reported_solve().expect("a reported solution");
+        for (method, paper_key, fuel, time) in [
+            (
+                "energy state",
+                "energy_state",
+                p.energy_state_fuel_lb,
+                p.energy_state_time_s,
+            ),
+            ("full dynamic", "nlp", full.fuel_lb, full.time_s),
+        ] {
+            let row = table
+                .iter()
+                .find(|r| r[0] == p.problem.name() && r[1] == method)
+                .unwrap_or_else(|| panic!("{} {method}: no row in {table:?}", p.problem.name()));
+            let paper_fuel = paper["results"][key][paper_key]["fuel_burned"]
+                .as_f64()
+                .unwrap();
+            let paper_time = paper["results"][key][paper_key]["time"].as_f64().unwrap();
+            let number = |s: &str| s.trim_end_matches('%').parse::<f64>().unwrap();
+            assert_eq!(number(row[2]), fuel.round(), "{row:?}");
+            assert_eq!(number(row[3]), time.round(), "{row:?}");
+            assert_eq!(number(row[4]), paper_fuel, "{row:?}");
+            assert_eq!(number(row[5]), paper_time, "{row:?}");
+            let percent = |a: f64, b: f64| (1000.0 * (a / b - 1.0) * 100.0).round() / 1000.0;
+            assert!(
+                (number(row[6]) - percent(fuel, paper_fuel)).abs() <= 0.05,
+                "{row:?}"
+            );
+            assert!(
+                (number(row[7]) - percent(time, paper_time)).abs() <= 0.05,
+                "{row:?}"
+            );
+        }
+    }
+}

@@ -13,7 +13,7 @@ fn problem() -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    common::scratch("out", test)
+    common::fresh_scratch("out", test)
 }
 
 /// Exit code 1, the message names `path` and contains `needle`, and no solve ran.

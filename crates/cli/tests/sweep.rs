@@ -15,7 +15,7 @@ fn root() -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    common::scratch("sweep", test)
+    common::fresh_scratch("sweep", test)
 }
 
 fn ascent_sweep(sweep: &Path, out: &Path, extra: &[&str]) -> Output {

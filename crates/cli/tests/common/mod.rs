@@ -4,8 +4,16 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// An empty folder `ascent-GROUP-PID-TEST` in the system's temporary folder.
+/// The folder `ascent-GROUP-PID-TEST` in the system's temporary folder, created if missing
+/// (tests of one binary run in parallel: two that share a name share the folder).
 pub fn scratch(group: &str, test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ascent-{group}-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// [`scratch`] emptied first, for a test that needs a folder with nothing in it.
+pub fn fresh_scratch(group: &str, test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ascent-{group}-{}-{test}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

@@ -3,17 +3,18 @@
 
 use ascent_sqp::{EvalError, Nlp, NlpStructure, Sqp, SqpOptions, SqpStatus};
 
-/// min (x - 1)^2 with no constraints, whose gradient has the wrong sign: the QP's step
-/// points uphill, so no step length decreases the objective. The exact answer is
-/// LineSearchFailed, never a claimed optimum.
-struct WrongGradient;
+/// min (x - 1)^2 with no constraints; `gradient_sign` -1 gives the gradient the wrong sign,
+/// so that the QP's step points uphill and no step length decreases the objective.
+struct Parabola {
+    gradient_sign: f64,
+}
 
-impl Nlp for WrongGradient {
+impl Nlp for Parabola {
     fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
         Ok((x[0] - 1.0).powi(2))
     }
     fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
-        g[0] = -2.0 * (x[0] - 1.0); // the true derivative is +2 (x - 1)
+        g[0] = self.gradient_sign * 2.0 * (x[0] - 1.0);
         Ok(())
     }
     fn constraints(&mut self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
@@ -34,17 +35,25 @@ impl Nlp for WrongGradient {
     }
 }
 
-#[test]
-fn an_uphill_step_ends_in_line_search_failed() {
+fn parabola_solver() -> Sqp {
     let mut structure = NlpStructure::unconstrained(1);
     structure.hessian_pattern = vec![(0, 0)];
     let options = SqpOptions {
         verbosity: 0,
         ..SqpOptions::default()
     };
-    let r = Sqp::new(structure, options)
-        .unwrap()
-        .solve(&mut WrongGradient, &[0.0])
+    Sqp::new(structure, options).unwrap()
+}
+
+#[test]
+fn an_uphill_step_ends_in_line_search_failed() {
+    let r = parabola_solver()
+        .solve(
+            &mut Parabola {
+                gradient_sign: -1.0,
+            },
+            &[0.0],
+        )
         .unwrap();
     assert_eq!(r.status, SqpStatus::LineSearchFailed, "{}", r.message);
     assert!(!r.message.is_empty());
@@ -121,43 +130,9 @@ impl ascent_sqp::Convexification for Refusing {
 
 #[test]
 fn a_failing_convexification_ends_in_qp_failed_with_its_reason() {
-    // min (x - 1)^2 with the right gradient this time
-    struct Parabola;
-    impl Nlp for Parabola {
-        fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
-            Ok((x[0] - 1.0).powi(2))
-        }
-        fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
-            g[0] = 2.0 * (x[0] - 1.0);
-            Ok(())
-        }
-        fn constraints(&mut self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
-            Ok(())
-        }
-        fn jacobian_values(&mut self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
-            Ok(())
-        }
-        fn lagrangian_hessian_values(
-            &mut self,
-            _: &[f64],
-            s: f64,
-            _: &[f64],
-            v: &mut [f64],
-        ) -> Result<(), EvalError> {
-            v[0] = 2.0 * s;
-            Ok(())
-        }
-    }
-    let mut structure = NlpStructure::unconstrained(1);
-    structure.hessian_pattern = vec![(0, 0)];
-    let options = SqpOptions {
-        verbosity: 0,
-        ..SqpOptions::default()
-    };
-    let r = Sqp::new(structure, options)
-        .unwrap()
+    let r = parabola_solver()
         .with_convexification(Box::new(Refusing))
-        .solve(&mut Parabola, &[3.0])
+        .solve(&mut Parabola { gradient_sign: 1.0 }, &[3.0])
         .unwrap();
     assert_eq!(r.status, SqpStatus::QpFailed, "{}", r.message);
     assert!(

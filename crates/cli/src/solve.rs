@@ -139,24 +139,12 @@ pub fn run(
             compiled.problem.scaling.objective
         );
         // what differs from the defaults, as IPOPT lists its user-set options
-        let recorded = overrides
-            .to_solve_overrides()
-            .map(|o| o.recorded())
-            .unwrap_or_default();
-        // a command-line override replaces the file's key (the file was edited with it)
-        let replaced = |key: &str| match key {
-            "intervals" => "transcription.intervals",
-            "refine" => "transcription.refinement",
-            "max-iterations" => "solver.max_iterations",
-            "tolerance" => "solver.tolerance",
-            "verbosity" => "solver.verbosity",
-            _ => "",
-        };
+        let solve_overrides = overrides.to_solve_overrides().unwrap_or_default();
+        let recorded = solve_overrides.recorded();
+        // an override replaces the file's key (the file was edited with it): listed once
+        let replaced = solve_overrides.replaced_keys();
         let mut set: Vec<String> = (compiled.options_set.iter())
-            .filter(|o| {
-                let key = o.split(" = ").next().unwrap_or("");
-                !recorded.keys().any(|k| replaced(k) == key)
-            })
+            .filter(|o| !replaced.contains(&o.split(" = ").next().unwrap_or("")))
             .cloned()
             .collect();
         set.extend(recorded.iter().map(|(k, v)| format!("--{k} {v}")));

@@ -47,28 +47,34 @@ fn assert_tick_labels(svg: &Path) {
     }
 }
 
+/// `ascent solve PROBLEM -o DIR/r.json --plots DIR/plots EXTRA...`: it must succeed (exit
+/// code 0); returns the result file's content.
+fn solve_with_plots(problem: &Path, dir: &Path, extra: &[&str]) -> serde_json::Value {
+    let (out, plots) = (dir.join("r.json"), dir.join("plots"));
+    let mut args = vec![
+        "solve",
+        problem.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--plots",
+        plots.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = ascent(&args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap()
+}
+
 #[test]
 fn solve_plots_have_units_on_the_time_axis_and_a_legend_for_line_and_dots() {
     let dir = scratch("figures", "solve");
     let problem = root().join("problems/benchmarks/brachistochrone.json");
-    let out = ascent(&[
-        "solve",
-        problem.to_str().unwrap(),
-        "-o",
-        dir.join("r.json").to_str().unwrap(),
-        "--plots",
-        dir.join("plots").to_str().unwrap(),
-        "--refine",
-        "1e-6",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let result: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("r.json")).unwrap()).unwrap();
+    let result = solve_with_plots(&problem, &dir, &["--refine", "1e-6"]);
     assert_eq!(
         result["time_unit"], "s",
         "the file's time_unit is in the result"
@@ -101,15 +107,7 @@ fn a_file_without_a_time_unit_gets_an_axis_that_says_so() {
     file.as_object_mut().unwrap().remove("time_unit");
     let p = dir.join("p.json");
     std::fs::write(&p, file.to_string()).unwrap();
-    let out = ascent(&[
-        "solve",
-        p.to_str().unwrap(),
-        "-o",
-        dir.join("r.json").to_str().unwrap(),
-        "--plots",
-        dir.join("plots").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
+    solve_with_plots(&p, &dir, &[]);
     let t = texts(&dir.join("plots/states.svg"));
     assert!(
         t.iter()
@@ -166,17 +164,7 @@ fn a_display_unit_draws_radians_in_degrees_and_a_wrong_one_is_bad_input() {
     file["model"]["controls"][0]["display_unit"] = "deg".into();
     let p = dir.join("p.json");
     std::fs::write(&p, file.to_string()).unwrap();
-    let out = ascent(&[
-        "solve",
-        p.to_str().unwrap(),
-        "-o",
-        dir.join("r.json").to_str().unwrap(),
-        "--plots",
-        dir.join("plots").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    let result: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("r.json")).unwrap()).unwrap();
+    let result = solve_with_plots(&p, &dir, &[]);
     assert_eq!(result["controls"][0]["unit"], "rad");
     assert_eq!(result["controls"][0]["display_unit"], "deg");
     // the result keeps radians: theta runs from 0 to about pi/2 (the optimal slide ends

@@ -67,6 +67,28 @@ impl SolveOverrides {
         }
     }
 
+    /// The problem-file keys [`apply`](Self::apply) replaces, as `section.key` (the names of
+    /// [`CompiledProblem::options_set`](crate::CompiledProblem::options_set)).
+    pub fn replaced_keys(&self) -> Vec<&'static str> {
+        let mut keys = Vec::new();
+        if self.intervals.is_some() {
+            keys.extend(["transcription.intervals", "transcription.grid"]);
+        }
+        if self.refine.is_some() {
+            keys.push("transcription.refinement");
+        }
+        if self.max_iterations.is_some() {
+            keys.push("solver.max_iterations");
+        }
+        if self.tolerance.is_some() {
+            keys.push("solver.tolerance");
+        }
+        if self.verbosity.is_some() {
+            keys.push("solver.verbosity");
+        }
+        keys
+    }
+
     /// The overrides as option name -> value text, as the result file records them
     /// (`overrides`).
     pub fn recorded(&self) -> BTreeMap<String, String> {

@@ -6,7 +6,10 @@
 //! `ascent compare --write-baselines validation/baselines/ssto.json` and commit the file with
 //! the reason.
 
-use ascent_compare::{calibration_score, run_comparison, write_outputs, Baselines, CompareOptions};
+use ascent_compare::{
+    calibration_score, energy_state_polyline, run_comparison, write_outputs, Baselines,
+    CompareOptions,
+};
 
 const BASELINE_FILE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -139,6 +142,7 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
             read("REPORT.md"),
             read("comparison.json"),
             read("timings.md"),
+            dir,
         )
     };
     let mut slower = comparison.clone();
@@ -154,6 +158,20 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
     }
     let (a, b) = (write(comparison, "run"), write(&slower, "slower"));
     report_holds_the_runs_numbers(&a.0, comparison);
+    for p in &comparison.problems {
+        let (file, path) = match p.problem.name() {
+            "min-fuel" => ("fig6-min-fuel-trajectories.svg", &run.energy_state.min_fuel),
+            _ => ("fig8-min-time-trajectories.svg", &run.energy_state.min_time),
+        };
+        let full = p.reported_solve().expect("a reported solution");
+        let refined = p.refined.as_ref().expect("a refined solution");
+        figure_draws_its_series(
+            &a.3.join(file),
+            &energy_state_polyline(path),
+            &full.trajectory.velocity_altitude(),
+            &refined.solve.trajectory.velocity_altitude(),
+        );
+    }
     assert_eq!(a.0, b.0, "REPORT.md depends on the timings");
     assert_eq!(a.1, b.1, "comparison.json depends on the timings");
     assert_ne!(a.2, b.2, "timings.md holds the timings");
@@ -231,4 +249,178 @@ fn report_holds_the_runs_numbers(report: &str, comparison: &ascent_compare::Comp
             );
         }
     }
+}
+
+/// One `<polyline>` of an SVG file: stroke colour, stroke width and points (px).
+type Polyline = (String, String, Vec<(f64, f64)>);
+
+/// The `<polyline>` elements of an SVG file.
+fn polylines(svg: &str) -> Vec<Polyline> {
+    let attribute = |element: &str, name: &str| -> String {
+        let key = format!(" {name}=\"");
+        element
+            .find(&key)
+            .map(|i| {
+                let rest = &element[i + key.len()..];
+                rest[..rest.find('"').unwrap()].to_string()
+            })
+            .unwrap_or_default()
+    };
+    svg.split("<polyline")
+        .skip(1)
+        .map(|e| {
+            let element = &e[..e.find("/>").unwrap()];
+            let points = attribute(element, "points")
+                .split_whitespace()
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            (
+                attribute(element, "stroke"),
+                attribute(element, "stroke-width"),
+                points,
+            )
+        })
+        .collect()
+}
+
+/// The axis map of a figure from its tick labels: (data per px, data at px 0) for x and y,
+/// fitted by least squares to the labels' positions (x labels share a baseline, y labels
+/// are right-aligned at the axis).
+fn axis_maps(svg: &str) -> ((f64, f64), (f64, f64)) {
+    let mut x_ticks = Vec::new();
+    let mut y_ticks = Vec::new();
+    for t in svg.split("<text").skip(1) {
+        let head = &t[..t.find('>').unwrap()];
+        let body = t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()].trim();
+        let Ok(value) = body.replace(',', "").parse::<f64>() else {
+            continue;
+        };
+        let number = |name: &str| -> f64 {
+            let key = format!(" {name}=\"");
+            let rest = &head[head.find(&key).unwrap() + key.len()..];
+            rest[..rest.find('"').unwrap()].parse().unwrap()
+        };
+        if head.contains("text-anchor=\"end\"") {
+            y_ticks.push((number("y"), value));
+        } else if head.contains("text-anchor=\"middle\"") {
+            x_ticks.push((number("x"), value));
+        }
+    }
+    let fit = |ticks: &[(f64, f64)]| -> (f64, f64) {
+        assert!(ticks.len() >= 3, "tick labels {ticks:?}");
+        let n = ticks.len() as f64;
+        let (sp, sv) = ticks
+            .iter()
+            .fold((0.0, 0.0), |(a, b), (p, v)| (a + p, b + v));
+        let (mp, mv) = (sp / n, sv / n);
+        let slope = ticks.iter().map(|(p, v)| (p - mp) * (v - mv)).sum::<f64>()
+            / ticks.iter().map(|(p, _)| (p - mp).powi(2)).sum::<f64>();
+        (slope, mv - slope * mp)
+    };
+    (fit(&x_ticks), fit(&y_ticks))
+}
+
+/// An altitude-velocity figure (Fig. 6 / Fig. 8 analog) draws the series it names: the
+/// energy-state path as one blue line through every point of `energy_state` (V ft/s, h ft),
+/// in order, and the full solution dashed, every drawn point on the line through the
+/// samples `full`, in order, to its end (every other dash is drawn), and the refined-mesh
+/// solution `refined` as one pink line through every one of its samples, in order. Points
+/// are compared in pixels, to 1.5 px (the SVG's coordinates are whole pixels).
+fn figure_draws_its_series(
+    file: &std::path::Path,
+    energy_state: &[(f64, f64)],
+    full: &[(f64, f64)],
+    refined: &[(f64, f64)],
+) {
+    let svg = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let ((sx, x0), (sy, y0)) = axis_maps(&svg);
+    let px = |(v, h): (f64, f64)| ((v - x0) / sx, (h - y0) / sy);
+    let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() <= 1.5 && (a.1 - b.1).abs() <= 1.5;
+    let lines = polylines(&svg);
+    // a line drawn through every point of `series`, in order, in colour `stroke`
+    let line_through = |stroke: String, width: &str, series: &[(f64, f64)], what: &str| {
+        let line = lines
+            .iter()
+            .filter(|(s, w, _)| *s == stroke && w == width)
+            .map(|(_, _, p)| p)
+            .max_by_key(|p| p.len())
+            .unwrap_or_else(|| panic!("{}: no {what} line", file.display()));
+        assert_eq!(
+            line.len(),
+            series.len(),
+            "{}: {what} points",
+            file.display()
+        );
+        for (drawn, &point) in line.iter().zip(series) {
+            assert!(
+                near(*drawn, px(point)),
+                "{}: {what} point {point:?} drawn at {drawn:?}, expected {:?}",
+                file.display(),
+                px(point)
+            );
+        }
+    };
+    let (blue, pink) = (
+        ascent_energy_state::PATH_BLUE,
+        ascent_energy_state::REFINED_SOLUTION_PINK,
+    );
+    let hex = |r: u8, g: u8, b: u8| format!("#{r:02X}{g:02X}{b:02X}");
+    line_through(
+        hex(blue.0, blue.1, blue.2),
+        "3",
+        energy_state,
+        "energy-state",
+    );
+    line_through(hex(pink.0, pink.1, pink.2), "2", refined, "refined-mesh");
+    let dashes: Vec<&(f64, f64)> = lines
+        .iter()
+        .filter(|(stroke, width, p)| stroke == "#000000" && width == "3" && p.len() >= 3)
+        .flat_map(|(_, _, p)| p)
+        .collect();
+    // each drawn point on the polyline through the samples (the dashes resample it), the
+    // segments taken in order
+    let on_segment = |p: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let length = dx * dx + dy * dy;
+        let s = if length > 0.0 {
+            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / length).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        near(p, (a.0 + s * dx, a.1 + s * dy))
+    };
+    let mut next = 0;
+    for drawn in &dashes {
+        let k = (next..full.len() - 1)
+            .find(|&k| on_segment(**drawn, px(full[k]), px(full[k + 1])))
+            .unwrap_or_else(|| {
+                panic!(
+                    "{}: a full-solution point drawn at {drawn:?} is on no segment of the samples from {next} on",
+                    file.display()
+                )
+            });
+        next = k;
+    }
+    // four points per segment, every other dash of 12 drawn: about two per sample
+    assert!(
+        dashes.len() * 10 >= full.len() * 15,
+        "{}: {} points drawn for {} full-solution samples",
+        file.display(),
+        dashes.len(),
+        full.len()
+    );
+    assert!(
+        next + 20 >= full.len(),
+        "{}: the dashes end at sample {next} of {}",
+        file.display(),
+        full.len()
+    );
+    assert!(
+        near(*dashes[0], px(full[0])),
+        "{}: the dashes start at the launch point",
+        file.display()
+    );
 }

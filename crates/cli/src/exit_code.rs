@@ -36,3 +36,46 @@ pub fn of_status(status: SqpStatus) -> u8 {
         SqpStatus::Interrupted => INTERRUPTED,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every solver status has the exit code that docs/cli.md's table gives it (the row whose
+    /// text starts "status <Name>:"), and no two statuses share one. The statuses the binary
+    /// tests cannot reach from a problem file (LineSearchFailed needs derivatives that
+    /// disagree with the values; exact derivatives of a file do not) are held here to the
+    /// documentation; the others are also run end to end (tests/exit_codes.rs and others).
+    #[test]
+    fn every_status_has_its_documented_exit_code() {
+        let doc = include_str!("../../../docs/cli.md");
+        let table = &doc[doc
+            .find("## Exit codes")
+            .expect("docs/cli.md has its exit codes")..];
+        let documented = |name: &str| -> u8 {
+            let key = format!("status {name}:");
+            let row = table
+                .lines()
+                .find(|l| l.starts_with("| ") && l.contains(&key))
+                .unwrap_or_else(|| panic!("docs/cli.md has no exit code row for {name}"));
+            row.split('|').nth(1).unwrap().trim().parse().unwrap()
+        };
+        let statuses = [
+            SqpStatus::AcceptableLevel,
+            SqpStatus::MaxIterations,
+            SqpStatus::LineSearchFailed,
+            SqpStatus::LocallyInfeasible,
+            SqpStatus::QpFailed,
+            SqpStatus::EvaluationError,
+            SqpStatus::Interrupted,
+        ];
+        let mut codes = vec![of_status(SqpStatus::Converged)];
+        assert_eq!(codes[0], 0);
+        for s in statuses {
+            let code = of_status(s);
+            assert_eq!(code, documented(&s.to_string()), "{s}");
+            assert!(!codes.contains(&code), "{s} shares exit code {code}");
+            codes.push(code);
+        }
+    }
+}

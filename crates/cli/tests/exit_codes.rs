@@ -87,6 +87,38 @@ fn a_non_finite_model_value_is_an_evaluation_error_with_exit_code_8() {
     );
 }
 
+/// x' = 1e150 u: a Jacobian entry of 1e150 next to entries of order 1. Clarabel's interior
+/// point cannot make progress on the first QP (the plain one and, x being infeasible, the
+/// elastic one) at full accuracy or at either relaxed tolerance, so the solve stops at the
+/// guess with status QpFailed, whose message names every attempt.
+#[test]
+fn a_qp_that_clarabel_cannot_solve_is_qp_failed_with_exit_code_7() {
+    let (code, r) = solve(
+        "qp-failed",
+        r#"{
+          "model": {
+            "states": [{"name": "x", "unit": "1"}],
+            "controls": [{"name": "u", "unit": "1", "lower": -1, "upper": 1}],
+            "dynamics": {"x": "1e150 * u"}
+          },
+          "initial": {"x": 0}, "final": {"x": 1}, "final_time": 1,
+          "objective": {"minimize": "integral(u^2)"},
+          "transcription": {"intervals": 3}
+        }"#,
+    );
+    assert_eq!(code, 7);
+    assert_eq!(r["status"], "QpFailed");
+    let message = r["message"].as_str().unwrap();
+    for attempt in [
+        "Clarabel returned",
+        "relaxed tolerance 1e-9",
+        "relaxed tolerance 1e-6",
+    ] {
+        assert!(message.contains(attempt), "{attempt}: {message}");
+    }
+    assert_eq!(r["iterations"], 0);
+}
+
 /// A tolerance below what double precision reaches (1e-20) with the acceptable level at
 /// 1e-6 for 3 iterates: the solve stops at the acceptable level.
 #[test]

@@ -20,27 +20,67 @@ fn ascent(args: &[&str]) -> Output {
         .expect("run the ascent binary")
 }
 
+/// `ascent vehicle` at three points of validation/reference/vehicle-points.json (the SSTO
+/// start, the inlet pressure limit, phi = 0): every number of its JSON report equals the
+/// independent CasADi port's (validation/peers/casadi/hypersonic_vehicle.py) to 1e-9
+/// relative, the energy height also Eq. (8) with g0 = 32.174049 ft/s^2, and a negative angle
+/// of attack is accepted as a value.
 #[test]
-fn vehicle_condition_report_is_consistent_json() {
-    let o = ascent(&[
-        "vehicle", "--h", "60000", "--v", "10000", "--alpha", "0.02", "--phi", "1", "--weight",
-        "150000",
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
-    let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
-    // Eq. (3): Isp = Th_installed / W_f-dot; Eq. (8): E = h + V^2/(2 g0)
-    assert!(
-        (f("isp_s") - f("thrust_installed_lb") / f("fuel_flow_lb_per_s")).abs() < 1e-6 * f("isp_s")
-    );
-    let g0 = 32.174049;
-    assert!((f("energy_height_ft") - (60000.0 + 1e8 / (2.0 * g0))).abs() < 1e-6);
-    // a negative angle of attack is accepted as a value
+fn vehicle_condition_report_matches_the_independent_port() {
+    let reference: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("validation/reference/vehicle-points.json")).unwrap(),
+    )
+    .unwrap();
+    for label in ["SSTO start", "inlet pressure limit", "phi 0.0"] {
+        let point = reference["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["label"] == label)
+            .unwrap_or_else(|| panic!("no reference point {label}"));
+        let input = |k: &str| point["inputs"][k].as_f64().unwrap().to_string();
+        let (h, v) = (input("h_ft"), input("v_ft_per_s"));
+        let o = ascent(&[
+            "vehicle",
+            "--h",
+            &h,
+            "--v",
+            &v,
+            "--alpha",
+            &input("alpha_rad"),
+            "--phi",
+            &input("phi"),
+            "--gamma",
+            &input("gamma_rad"),
+            "--weight",
+            &input("weight_lb"),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{label}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+        for (key, theirs) in point["values"].as_object().unwrap() {
+            let theirs = theirs.as_f64().unwrap();
+            let mine = r[key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{label}: {key} missing"));
+            let scale = mine.abs().max(theirs.abs()).max(1e-12);
+            assert!(
+                (mine - theirs).abs() <= 1e-9 * scale,
+                "{label}: {key} = {mine}, the port {theirs}"
+            );
+        }
+        let g0 = 32.174049;
+        let (h, v): (f64, f64) = (h.parse().unwrap(), v.parse().unwrap());
+        let e = r["energy_height_ft"].as_f64().unwrap();
+        assert!(
+            (e - (h + v * v / (2.0 * g0))).abs() <= 1e-9 * e,
+            "{label}: E = {e}"
+        );
+    }
     let o = ascent(&[
         "vehicle", "--h", "60000", "--v", "10000", "--alpha", "-0.05", "--phi", "1",
     ]);
@@ -121,6 +161,63 @@ fn energy_state_bad_file_is_bad_input() {
     let o = ascent(&["energy-state", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("mision"));
+}
+
+/// `compare` on copies of the SSTO files limited to 2 SQP iterations: no full-dynamic solve
+/// converges, so the exit code is 9, and the report, comparison.json and the figures are
+/// written all the same, saying so.
+#[test]
+fn compare_without_a_converged_solution_exits_with_code_9_and_writes_its_outputs() {
+    let dir = std::env::temp_dir().join(format!("ascent-compare-9-{}", std::process::id()));
+    let problems = dir.join("problems");
+    std::fs::create_dir_all(problems.join("vehicles")).unwrap();
+    std::fs::copy(
+        repo("problems/vehicles/generic-hypersonic.json"),
+        problems.join("vehicles/generic-hypersonic.json"),
+    )
+    .unwrap();
+    for name in ["ssto-min-fuel", "ssto-min-time"] {
+        let mut p: Value = serde_json::from_str(
+            &std::fs::read_to_string(repo(&format!("problems/{name}.json"))).unwrap(),
+        )
+        .unwrap();
+        p["solver"]["max_iterations"] = Value::from(2);
+        std::fs::write(problems.join(format!("{name}.json")), p.to_string()).unwrap();
+    }
+    let out = dir.join("out");
+    let report = out.join("REPORT.md");
+    let o = ascent(&[
+        "compare",
+        "--problems",
+        "min-time",
+        "--problem-dir",
+        problems.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(9),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let c: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("comparison.json")).unwrap())
+            .unwrap();
+    let p = &c["problems"][0];
+    assert!(p["reported"].is_null());
+    for f in p["full"].as_array().unwrap() {
+        assert_eq!(f["status"], "MaxIterations");
+        assert_eq!(f["iterations"], 2);
+    }
+    let text = std::fs::read_to_string(&report).unwrap();
+    assert!(
+        text.contains("min-time: no converged full-dynamic solution"),
+        "{text}"
+    );
+    assert!(out.join("min-time-time-histories.svg").exists());
 }
 
 #[test]

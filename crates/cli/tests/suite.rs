@@ -1,6 +1,6 @@
-//! The benchmark suite on the solver's defaults: every problem of problems/benchmarks/ that
-//! the defaults solve is run through the `ascent` binary as a user would run it (the files
-//! set no solver option but `max_iterations`) and must end Converged (exit code 0)
+//! The benchmark suite on the solver's defaults: every problem of problems/benchmarks/ is run
+//! through the `ascent` binary as a user would run it (the files set no solver option but
+//! `max_iterations`) and must end Converged (exit code 0)
 //! - at the optimum of the identical NLP found by CasADi + IPOPT at `tol = 1e-12`
 //!   (validation/reference/same-nlp-optima-tight.json, made by
 //!   validation/peers/casadi/run_suite.py), to 1e-7 relative;
@@ -8,6 +8,10 @@
 //!   (validation/reference/benchmark-optima.md, suite-a.md, suite-b.md);
 //! - in the SQP iteration count pinned here (deterministic; IPOPT's count on its defaults,
 //!   validation/reference/same-nlp-optima.json, is in the comment).
+//!
+//! Alp rider and dynamic soaring, where ascent and IPOPT reach different local optima of the
+//! same NLP, are held to ascent's optimum as IPOPT confirms it; the examples and the SSTO
+//! problems have their own tests below.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -43,6 +47,8 @@ const CASES: &[Case] = &[
     Case { name: "hang-glider", iterations: 47, published: 1248.03, published_tolerance: 1e-5 },
     // Rao & Mease / PSOPT; 2.9e-4 (IPOPT 10)
     Case { name: "hypersensitive", iterations: 10, published: 1.3308, published_tolerance: 5e-4 },
+    // COPS 3.0 (19 copies of the model, 3 static parameters); 7.8e-6 (IPOPT 9)
+    Case { name: "gas-oil-cracking", iterations: 26, published: 5.2366e-3, published_tolerance: 2e-5 },
     // Bryson & Ho, PSOPT lts; 3.5e-11 (IPOPT 10)
     Case { name: "linear-tangent-steering", iterations: 6, published: 0.554570879, published_tolerance: 1e-8 },
     // Sager, mintoc.de (relaxed); 4.3e-4 at N = 60 (IPOPT 17)
@@ -55,6 +61,8 @@ const CASES: &[Case] = &[
     Case { name: "orbit-raising", iterations: 12, published: 1.5252777, published_tolerance: 2e-4 },
     // Maurer & Augustin, PSOPT; 3.3e-4 (IPOPT 22)
     Case { name: "rayleigh-mixed", iterations: 12, published: 44.8044, published_tolerance: 1e-3 },
+    // COPS 3.0; 2.6e-4 at N = 50 (IPOPT 21)
+    Case { name: "robot-arm", iterations: 15, published: 9.14101, published_tolerance: 5e-4 },
     // Betts Example 6.2 (q <= 70 BTU/ft^2/s at the nodes); 2.2e-3 (IPOPT 33)
     Case { name: "shuttle-reentry-heating", iterations: 21, published: 0.534516, published_tolerance: 5e-3 },
     // Betts Example 6.1; 5.2e-5 (IPOPT 27)
@@ -200,5 +208,103 @@ fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
             "{name}: {objective} is {distance:.1e} from the same-NLP optimum {optimum}"
         );
         assert_eq!(r["iterations"], iterations, "{name}");
+        if name == "ssto-min-fuel" {
+            // the final time is not the objective: the fuel is flat in it near the optimum,
+            // so it agrees to the measured 9.3e-7 (the objectives to 9.0e-8)
+            let tf = r["final_time"].as_f64().unwrap();
+            let reference = optimum_entry(&reference, &file)["final_time"]
+                .as_f64()
+                .unwrap();
+            let distance = (tf - reference).abs() / reference;
+            assert!(
+                distance <= 2e-6,
+                "{name}: final time {tf} s is {distance:.1e} from {reference} s"
+            );
+        }
     }
+}
+
+/// The entry of `file` in a same-NLP reference file.
+fn optimum_entry<'a>(reference: &'a Value, file: &str) -> &'a Value {
+    reference["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["file"] == file)
+        .unwrap_or_else(|| panic!("no same-NLP optimum for {file}"))
+}
+
+/// Runs `ascent solve` on `file` (relative to the repository) and returns the exit code and
+/// the result file.
+fn solve(file: &str, scratch: &str) -> (Option<i32>, Value) {
+    let dir = std::env::temp_dir().join(format!("ascent-suite-{scratch}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("result.json");
+    let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(["solve", root().join(file).to_str().unwrap(), "-o"])
+        .arg(&out)
+        .output()
+        .expect("run the ascent binary");
+    let r = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    (o.status.code(), r)
+}
+
+/// The two suite files where ascent and IPOPT, each from the file's guess, reach different
+/// local optima of the identical NLP: ascent's point is confirmed a local optimum by IPOPT
+/// started there (`tol = 1e-12`, no bound relaxation, a warm-start barrier; it stays within
+/// 1e-10) and by the peer's second-order check (validation/peers/casadi/check_point.py), both
+/// in validation/reference/same-nlp-optima-local.json. IPOPT's optima from the file's guess
+/// are lower: alp rider 2879.6040 (0.14% below ascent's 2883.5410; Betts' published 2030.86
+/// needs a finer grid than N = 100, validation/reference/suite-b.md), dynamic soaring
+/// 0.0636500 (0.098% below 0.0637126).
+#[test]
+fn alp_rider_and_dynamic_soaring_converge_to_a_confirmed_local_optimum_of_the_same_nlp() {
+    let path = root().join("validation/reference/same-nlp-optima-local.json");
+    let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    for (name, iterations) in [("alp-rider", 104), ("dynamic-soaring", 28)] {
+        let file = format!("problems/benchmarks/{name}.json");
+        let optimum = optimum_entry(&reference, &file)["objective"]
+            .as_f64()
+            .unwrap();
+        let (code, r) = solve(&file, name);
+        assert_eq!(code, Some(0), "{name}: {}", r["message"]);
+        assert_eq!(r["status"], "Converged", "{name}");
+        let objective = r["objective"].as_f64().unwrap();
+        let distance = (objective - optimum).abs() / optimum.abs();
+        assert!(
+            distance <= SAME_NLP_TOLERANCE,
+            "{name}: {objective} is {distance:.1e} from the confirmed local optimum {optimum}"
+        );
+        assert_eq!(r["iterations"], iterations, "{name}");
+    }
+}
+
+/// The two example files with static parameters, at the same-NLP optimum (IPOPT,
+/// `tol = 1e-12`): static-parameter's objective (analytic 1/2) and parameter-estimation's
+/// estimated rate k (analytic 0.7 1/h; its objective, a sum of squared residuals of exact
+/// data, is zero to rounding, so the parameter is what is compared).
+#[test]
+fn the_static_parameter_examples_reach_their_same_nlp_optima() {
+    let path = root().join("validation/reference/same-nlp-optima-tight.json");
+    let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= SAME_NLP_TOLERANCE * b.abs();
+    let file = "problems/examples/static-parameter.json";
+    let entry = optimum_entry(&reference, file);
+    let (code, r) = solve(file, "static-parameter");
+    assert_eq!(code, Some(0));
+    let objective = r["objective"].as_f64().unwrap();
+    let optimum = entry["objective"].as_f64().unwrap();
+    assert!(close(objective, optimum), "{objective} vs {optimum}");
+    let p = r["static_parameters"]["p"].as_f64().unwrap();
+    assert!(
+        close(p, entry["static_parameters"]["p"].as_f64().unwrap()),
+        "p = {p}"
+    );
+    let file = "problems/examples/parameter-estimation.json";
+    let entry = optimum_entry(&reference, file);
+    let (code, r) = solve(file, "parameter-estimation");
+    assert_eq!(code, Some(0));
+    let k = r["static_parameters"]["k"].as_f64().unwrap();
+    let optimum = entry["static_parameters"]["k"].as_f64().unwrap();
+    assert!(close(k, optimum), "k = {k} 1/h vs {optimum} 1/h");
 }

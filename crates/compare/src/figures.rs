@@ -8,6 +8,7 @@ use std::path::Path;
 use ascent_energy_state::{
     contour_segments, envelope_boundary, tick_label, EnergyStatePath, EnvelopeGrid,
     CONSTANT_ENERGY_GREY, CONTOUR_SHADES, ENVELOPE_RED, FULL_SOLUTION_BLACK, PATH_BLUE,
+    REFINED_SOLUTION_PINK,
 };
 use ascent_vehicle::constants::G0;
 use plotters::prelude::*;
@@ -48,13 +49,16 @@ fn zoom_arc(h0: f64, h1: f64, e: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Fig. 6 / Fig. 8 analog.
+/// Fig. 6 / Fig. 8 analog: the energy-state path `energy_state` (V ft/s, h ft) solid, the
+/// full solution `full` dashed and, when given, the same solution on a refined mesh
+/// (`refined`: its samples and its legend entry) as a thin line.
 pub fn altitude_velocity_figure(
     file: &Path,
     title: &str,
     envelope: &EnvelopeGrid,
     energy_state: &[(f64, f64)],
     full: &AscentSamples,
+    refined: Option<(&AscentSamples, &str)>,
 ) -> PlotResult {
     let root = SVGBackend::new(file, (900, 640)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -134,12 +138,7 @@ pub fn altitude_velocity_figure(
         .legend(|(px, py)| {
             PathElement::new(vec![(px, py), (px + 18, py)], PATH_BLUE.stroke_width(3))
         });
-    let full_pts: Vec<(f64, f64)> = full
-        .velocity
-        .iter()
-        .copied()
-        .zip(full.altitude.iter().copied())
-        .collect();
+    let full_pts = full.velocity_altitude();
     let dashes = dashed(&full_pts, 12);
     for d in &dashes {
         chart.draw_series(LineSeries::new(
@@ -159,6 +158,21 @@ pub fn altitude_velocity_figure(
                 FULL_SOLUTION_BLACK.stroke_width(3),
             )
         });
+    if let Some((samples, label)) = refined {
+        let points = samples.velocity_altitude();
+        chart
+            .draw_series(LineSeries::new(
+                points,
+                REFINED_SOLUTION_PINK.stroke_width(2),
+            ))?
+            .label(label)
+            .legend(|(px, py)| {
+                PathElement::new(
+                    vec![(px, py), (px + 18, py)],
+                    REFINED_SOLUTION_PINK.stroke_width(2),
+                )
+            });
+    }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)

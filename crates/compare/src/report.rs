@@ -59,15 +59,25 @@ pub fn write_outputs(
             ProblemKind::MinTime => (&es.min_time, "fig8-min-time-trajectories.svg", "Fig. 8"),
         };
         let file = figure_dir.join(name);
+        let refined_label = p.refined.as_ref().map(|r| {
+            format!(
+                "full-dynamic solution, refined mesh ({} intervals, tolerance {:e})",
+                r.intervals, r.tolerance
+            )
+        });
         altitude_velocity_figure(
             &file,
             &format!(
-                "{fig} analog: {} trajectories (energy-state solid, full-dynamic dashed)",
+                "{fig} analog: {} trajectories (energy-state solid, full-dynamic dashed, refined mesh thin)",
                 p.problem.name()
             ),
             &es.envelope,
             &energy_state_polyline(path),
             &full.trajectory,
+            p.refined
+                .as_ref()
+                .zip(refined_label.as_deref())
+                .map(|(r, label)| (&r.solve.trajectory, label)),
         )
         .map_err(|e| format!("{}: {e}", file.display()))?;
         figures.push((
@@ -326,7 +336,7 @@ fn refinement_section(r: &mut String, problems: &[ProblemComparison]) {
         return;
     }
     let _ = writeln!(r, "## Mesh refinement\n");
-    let _ = writeln!(r, "The comparison keeps the paper's 50 nodes. Each reported solution is also refined (docs/shooting.md, \"Error estimate and mesh refinement\"), started from its own nodes, until every interval's error estimate is at most {:e}: the state effect of the integration and of the piecewise-constant controls, and the altitude floor between nodes, over the state scales (10 ft, 1 ft/s, 1e-5 rad, 10 lb at 1e-4).\n", refined[0].2.tolerance);
+    let _ = writeln!(r, "The comparison keeps the paper's 50 nodes. Each reported solution is also refined (docs/shooting.md, \"Error estimate and mesh refinement\"), started from its own nodes, until every interval's error estimate is at most {:e}: the state effect of the integration and of the piecewise-constant controls, and the altitude floor between nodes, over the state scales (10 ft, 1 ft/s, 1e-5 rad, 10 lb at 1e-4). The Fig. 6 and Fig. 8 analogs draw the refined solutions as thin pink lines beside the 50-node ones.\n", refined[0].2.tolerance);
     let _ = writeln!(
         r,
         "| problem | grid | intervals | fuel (lb) | time (s) | largest error | SQP iterations |"

@@ -20,6 +20,15 @@ pub struct AscentSamples {
 }
 
 impl AscentSamples {
+    /// (speed ft/s, altitude ft) at each sample: the trajectory in the h-V plane.
+    pub fn velocity_altitude(&self) -> Vec<(f64, f64)> {
+        self.velocity
+            .iter()
+            .copied()
+            .zip(self.altitude.iter().copied())
+            .collect()
+    }
+
     /// Energy height E = h + V^2/(2 g0) at each sample (ft).
     pub fn energy(&self) -> Vec<f64> {
         self.altitude

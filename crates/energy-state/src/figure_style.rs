@@ -11,6 +11,8 @@ use crate::envelope::{contour_segments, EnvelopeGrid};
 pub const PATH_BLUE: RGBColor = RGBColor(31, 119, 180);
 /// The full-dynamic (multiple-shooting) solution.
 pub const FULL_SOLUTION_BLACK: RGBColor = RGBColor(0, 0, 0);
+/// The full-dynamic solution on a refined mesh (mesh refinement to a tolerance).
+pub const REFINED_SOLUTION_PINK: RGBColor = RGBColor(227, 119, 194);
 /// The flight envelope's boundary.
 pub const ENVELOPE_RED: RGBColor = RGBColor(214, 39, 40);
 /// Lines of constant energy height E = h + V^2 / (2 g0).

@@ -39,7 +39,7 @@ pub use equilibrium::{
 pub use error::EnergyStateError;
 pub use figure_style::{
     envelope_boundary, tick_label, CONDITIONS_GREEN, CONSTANT_ENERGY_GREY, CONTOUR_SHADES,
-    ENVELOPE_RED, FULL_SOLUTION_BLACK, NODES_ORANGE, PATH_BLUE,
+    ENVELOPE_RED, FULL_SOLUTION_BLACK, NODES_ORANGE, PATH_BLUE, REFINED_SOLUTION_PINK,
 };
 pub use initial_guess::{initial_guess, zoom_duration, GuessSegment, InitialGuess, ZoomStart};
 pub use mission::{EnergyStateOptions, EnvelopeOptions, Mission, WeightMode};

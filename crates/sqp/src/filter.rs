@@ -199,12 +199,20 @@ mod tests {
         );
     }
 
+    /// alpha_min of Waechter & Biegler (2006), Eq. (23), with IPOPT's published defaults
+    /// (alpha_min_frac 0.05, gamma_theta 1e-5, gamma_phi 1e-8, delta 1, s_theta 1.1,
+    /// s_phi 2.3), worked by hand: theta_0 = 1 gives theta_min = 1e-4.
     #[test]
-    fn min_step_is_positive_and_shrinks_with_the_violation() {
+    fn min_step_is_the_published_alpha_min() {
         let f = Filter::new(1.0, 1e-4);
-        let a = f.min_step(1e-2, -1.0);
-        let b = f.min_step(1e-6, -1.0);
-        assert!(a > 0.0 && b > 0.0 && b < a);
-        assert_eq!(f.min_step(1.0, 1.0), GAMMA_ALPHA * GAMMA_THETA);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+        // an uphill direction: 0.05 * 1e-5
+        assert!(close(f.min_step(1.0, 1.0), 5e-7));
+        // theta above theta_min: 0.05 * min(1e-5, 1e-8 * 1e-2 / 1)
+        assert!(close(f.min_step(1e-2, -1.0), 5e-12));
+        // theta below theta_min: 0.05 * min(1e-5, 1e-8 * 1e-6, 1e-6^1.1 / 1)
+        assert!(close(f.min_step(1e-6, -1.0), 5e-16));
+        // a nearly flat descent: 0.05 * min(1e-5, 1e-8 * 1e-6 / 1e-9, 1e-6^1.1 / 1e-9^2.3)
+        assert!(close(f.min_step(1e-6, -1e-9), 5e-7));
     }
 }

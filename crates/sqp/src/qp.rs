@@ -196,6 +196,8 @@ pub(crate) struct QpSubproblem {
     interior_point_used: [bool; 2],
     /// Speculative solves whose answer was used.
     speculations_used: usize,
+    /// The prediction was ended ([`Self::end_prediction`]): every plain QP goes to Clarabel.
+    prediction_ended: bool,
 }
 
 /// Clarabel gap and feasibility tolerances of the retries after a failed QP solve (Clarabel
@@ -368,7 +370,20 @@ impl QpSubproblem {
             speculation: None,
             interior_point_used: [false; 2],
             speculations_used: 0,
+            prediction_ended: false,
         }
+    }
+
+    /// Stops solving QPs on the predicted active set: from now on every plain QP goes to
+    /// Clarabel (the least-squares multiplier estimates stay available). Returns false if
+    /// there was no prediction to end (the option is off, the prediction already ended, or
+    /// the QP has no inequality rows, where the working set is the whole QP).
+    pub fn end_prediction(&mut self) -> bool {
+        if self.prediction_ended || self.active_set.is_none() || self.equality_constrained() {
+            return false;
+        }
+        self.prediction_ended = true;
+        true
     }
 
     /// Working-set rounds for the first QP on the seeded working set
@@ -389,10 +404,11 @@ impl QpSubproblem {
     /// (if it has two threads or more), to be taken by [`Self::solve`] if the prediction
     /// fails. Does nothing when a solve of the same values is already in flight.
     pub fn speculate(&mut self) {
-        let has_prediction = self
-            .active_set
-            .as_ref()
-            .is_some_and(ActiveSetKkt::has_prediction);
+        let has_prediction = !self.prediction_ended
+            && self
+                .active_set
+                .as_ref()
+                .is_some_and(ActiveSetKkt::has_prediction);
         if !(self.speculative && self.interior_point_used[1] && has_prediction)
             || rayon::current_num_threads() < 2
         {
@@ -529,6 +545,9 @@ impl QpSubproblem {
         hessian: &[f64],
         accept: impl Fn(&[f64]) -> bool,
     ) -> Option<QpSolution> {
+        if self.prediction_ended {
+            return None;
+        }
         let kkt = self.active_set.as_mut()?;
         let p = kkt.try_solve(
             hessian,
@@ -606,7 +625,9 @@ impl QpSubproblem {
     /// with each retry of the ladder in turn (refinement, then each of
     /// [`RELAXED_TOLERANCES`]); a failure message names every attempt.
     pub fn solve(&mut self, kind: QpKind) -> QpOutcome {
-        if let (QpKind::Plain, Some(kkt)) = (kind, self.active_set.as_mut()) {
+        if let (QpKind::Plain, Some(kkt), false) =
+            (kind, self.active_set.as_mut(), self.prediction_ended)
+        {
             if let Some(p) = kkt.solve(
                 &self.hessian_values,
                 &self.a_plain.values,

@@ -843,6 +843,30 @@ impl<'a> Run<'a> {
             } else {
                 acceptable_count = 0;
             }
+            // a stall at the acceptable level on unregularized steps from the predicted active
+            // set (the stationarity not halved over the last two steps): the factorization's
+            // accuracy, not the QP, limits the steps (robot arm, docs/sqp.md), so the QPs go to
+            // Clarabel from here. Not after a regularized step: Clarabel would solve the
+            // convexified QP, where the Lagrangian Hessian's step on the prediction is what
+            // converges (alp rider)
+            let earlier = history.len().checked_sub(PREDICTION_STALL_ITERATES);
+            if acceptable_count >= PREDICTION_STALL_ITERATES
+                && record.predicted_active_set
+                && record.regularization == 0.0
+                && earlier.is_some_and(|k| {
+                    kkt.stationarity > PREDICTION_STALL_PROGRESS * history[k].stationarity
+                })
+                && self.qp.end_prediction()
+            {
+                self.log.line(
+                    1,
+                    &format!(
+                        "       stall: {acceptable_count} iterates at the acceptable level with \
+                         the stationarity not halved in two steps on the predicted active set; \
+                         every QP goes to Clarabel from here"
+                    ),
+                );
+            }
             if self.opt.acceptable_iterations > 0
                 && acceptable_count >= self.opt.acceptable_iterations
             {
@@ -1583,6 +1607,13 @@ const SHORT_STEP: f64 = 1e-3;
 const STALL_STEP_LENGTH: f64 = 0.1;
 /// Consecutive short steps that make a stall: the multipliers then take the QP's whole.
 const STALL_STEPS: usize = 3;
+/// Consecutive iterates at the acceptable level, but not converged, after which a step
+/// from the predicted active set that made no progress ([`PREDICTION_STALL_PROGRESS`]) ends
+/// the prediction ([`QpSubproblem::end_prediction`]).
+const PREDICTION_STALL_ITERATES: usize = 3;
+/// Factor by which the stationarity must fall over the last two steps so that a run at the
+/// acceptable level is progress, not a stall ([`PREDICTION_STALL_ITERATES`]).
+const PREDICTION_STALL_PROGRESS: f64 = 0.5;
 /// First diagonal shift, relative to max(1, largest diagonal entry of the QP Hessian).
 const SHIFT_INITIAL: f64 = 1e-4;
 /// Growth factor of the shift between retries.

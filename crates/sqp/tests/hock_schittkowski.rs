@@ -72,10 +72,19 @@ fn f_error(p: &HsProblem, f: f64) -> f64 {
     (f - p.f_star).abs() / p.f_star.abs().max(1.0)
 }
 
-/// Degenerate problems (HS26, HS46): a zero-curvature direction at x*, so the error in
-/// x scales like (stationarity)^(1/3) (quartic term) or worse; they are held to f* at
-/// 1e-6 and to x* at this looser tolerance.
-const DEGENERATE_X_TOLERANCE: f64 = 2e-2;
+/// Degenerate problems (HS26, HS46): f* = 0 with a zero-curvature direction at x*, the
+/// highest power of a term of f being 4 (HS26: (x2 - x3)^4) and 6 (HS46: (x5 - 1)^6), so a
+/// point with objective f can be f^(1/4) or f^(1/6) from x* in that direction (and, through
+/// the constraints, in the others). They must reach Converged with f within 1e-6 and x within
+/// ten times that bound of x*.
+fn degenerate_x_tolerance(p: &HsProblem, f: f64) -> f64 {
+    let power = match p.name {
+        "HS26" => 4.0,
+        "HS46" => 6.0,
+        other => panic!("{other} is not one of the degenerate problems"),
+    };
+    10.0 * f.abs().max(1e-16).powf(1.0 / power)
+}
 
 fn run_set(mode: HessianMode) -> Vec<(String, SqpResult)> {
     run_set_with(&SqpOptions {
@@ -99,11 +108,9 @@ fn run_set_with(options: &SqpOptions) -> Vec<(String, SqpResult)> {
             println!("   x = {:?}\n   kkt = {:?}", r.x, r.kkt);
         }
         let ok = if p.degenerate {
-            matches!(
-                r.status,
-                SqpStatus::Converged | SqpStatus::AcceptableLevel | SqpStatus::MaxIterations
-            ) && ef <= TOLERANCE
-                && ex <= DEGENERATE_X_TOLERANCE
+            r.status == SqpStatus::Converged
+                && ef <= TOLERANCE
+                && ex <= degenerate_x_tolerance(&p, r.objective)
         } else {
             let e1981 = p
                 .x_star_1981

@@ -2,20 +2,74 @@
 
 use ascent_vehicle::{condition_report, condition_report_json, state_rates, VehicleParameters};
 
+/// validation/reference/vehicle-points.json: the independent CasADi port of the vehicle
+/// (validation/peers/casadi/hypersonic_vehicle.py) evaluated at 30 points across the
+/// envelope (every blend of the model, phi = 0 and 1, the inlet pressure limit, the choking
+/// cap), with every quantity of the report.
+const VEHICLE_POINTS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../validation/reference/vehicle-points.json"
+);
+
+/// Every quantity of the condition report at every reference point equals the CasADi port's
+/// value to 1e-9 relative (|a - b| <= 1e-9 max(|a|, |b|, 1e-12); measured 6.5e-13); a
+/// quantity the port leaves out (Isp and energy per fuel at phi = 0) is null here.
 #[test]
-fn report_is_consistent_with_the_equations_and_serializes() {
+fn report_matches_the_independent_port_at_the_reference_points() {
+    let p = VehicleParameters::default();
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(VEHICLE_POINTS).unwrap()).unwrap();
+    let points = reference["points"].as_array().unwrap();
+    assert!(points.len() >= 30);
+    let mut compared = 0;
+    for point in points {
+        let input = |k: &str| point["inputs"][k].as_f64().unwrap();
+        let r = condition_report(
+            &p,
+            input("h_ft"),
+            input("v_ft_per_s"),
+            input("alpha_rad"),
+            input("phi"),
+            input("gamma_rad"),
+            Some(input("weight_lb")),
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", point["label"]));
+        let ours: serde_json::Value = serde_json::from_str(&condition_report_json(&r)).unwrap();
+        let values = point["values"].as_object().unwrap();
+        assert!(
+            values.len() >= 45,
+            "{}: {} values",
+            point["label"],
+            values.len()
+        );
+        for (key, theirs) in values {
+            let theirs = theirs.as_f64().unwrap();
+            let mine = ours[key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{}: the report has no number {key}", point["label"]));
+            let scale = mine.abs().max(theirs.abs()).max(1e-12);
+            assert!(
+                (mine - theirs).abs() <= 1e-9 * scale,
+                "{}: {key} = {mine}, the port {theirs}",
+                point["label"]
+            );
+            compared += 1;
+        }
+        for key in ["isp_s", "energy_per_fuel_ft_per_lb"] {
+            if !values.contains_key(key) {
+                assert!(ours[key].is_null(), "{}: {key} is not null", point["label"]);
+            }
+        }
+    }
+    assert!(compared >= 30 * 45);
+}
+
+#[test]
+fn report_serializes_and_agrees_with_the_state_rates() {
     let p = VehicleParameters::default();
     let (h, v, alpha, phi) = (60_000.0, 10_000.0, 0.05, 1.0);
     let r = condition_report(&p, h, v, alpha, phi, 0.0, None).unwrap();
     assert_eq!(r.weight_lb, 300_000.0);
-    // Eqs. (1)-(3) hold between the reported numbers.
-    assert!((r.t_x_lb - (r.thrust_lb + r.x_plume_lb + r.x_turn_lb)).abs() < 1e-6 * r.t_x_lb.abs());
-    assert!((r.t_z_lb - (r.z_plume_lb + r.z_turn_lb)).abs() < 1e-6 * r.t_z_lb.abs());
-    let l_avail = r.lift_lb + r.t_x_lb * alpha.sin() - r.t_z_lb * alpha.cos();
-    assert!((r.lift_available_lb - l_avail).abs() < 1e-6 * l_avail.abs());
-    let th_inst = r.t_x_lb * alpha.cos() + r.t_z_lb * alpha.sin();
-    assert!((r.thrust_installed_lb - th_inst).abs() < 1e-6 * th_inst.abs());
-    assert!((r.isp_s.unwrap() - th_inst / r.fuel_flow_lb_per_s).abs() < 1e-9 * r.isp_s.unwrap());
     let (rates, _) = state_rates(&p, [h, v, 0.0, 300_000.0], [alpha, phi]).unwrap();
     assert_eq!(r.energy_rate_ft_per_s, rates.energy_rate);
     let json = condition_report_json(&r);

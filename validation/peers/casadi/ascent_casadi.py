@@ -9,7 +9,8 @@ crates/shooting/src/*.rs): N intervals on the uniform normalized grid tau_k = k 
 the file's number of steps on each interval in sigma in [0, 1] with
 dx/dsigma = T dtau f(T (tau_k + sigma dtau), x, u(sigma)), the running cost as a quadrature
 state, piecewise-constant (N values) or piecewise-linear (N + 1 values) controls, path
-constraints at nodes 0..N-1 (constant) or 0..N (linear), boundary constraints, bounds, static
+constraints at nodes 0..N-1 (constant) or 0..N (linear) and, with transcription.path_at_substeps,
+at the interior RK4 step ends of every interval, boundary constraints, bounds, static
 parameters (model.static_parameters), the file's scaling and the same initial guess (linear,
 simulate or result). It solves the NLP with IPOPT
 (exact Hessian by CasADi's algorithmic differentiation) and prints the objective as ascent
@@ -21,7 +22,8 @@ p_k - p_{k+1} = 0 (same optimum, same KKT point).
 
 Usage: ascent_casadi.py PROBLEM.json [--intervals N] [--repeat K] [--json] [--expand auto|yes|no]
                         [--max-iter N] [--no-validity] [--jit] [--jit-flags FLAGS]
-                        [--guess-result R.json] [--write-result R.json] [--ipopt OPT=VALUE]
+                        [--guess-result R.json [--result-parameters]] [--write-result R.json]
+                        [--ipopt OPT=VALUE]
 """
 
 import argparse
@@ -556,6 +558,13 @@ class Problem:
         tr = d.get("transcription", {})
         self.N = int(intervals or tr.get("intervals", 50))
         self.linear_controls = tr.get("controls", "constant") == "linear"
+        # Path constraints also at the interior RK4 step ends (convert.rs, transcription.rs
+        # PathAtSubsteps); refused for an adaptive integrator, as ascent refuses it.
+        self.path_at_substeps = bool(tr.get("path_at_substeps", False))
+        if self.path_at_substeps and tr.get("integrator", "rk4") != "rk4":
+            raise InputError("transcription.path_at_substeps: = true needs the fixed-step integrator "
+                             "(its step ends are the sub-step points); use \"integrator\": \"rk4\" "
+                             "or set path_at_substeps to false")
         if tr.get("integrator", "rk4") != "rk4":
             raise InputError("only the rk4 integrator is transcribed here")
         self.steps = int(tr.get("steps", 4))
@@ -636,7 +645,9 @@ class Problem:
         self.guess_spec = d.get("guess", {})
 
     # -- the interval integrator (crates/shooting/src/shooting_interval.rs) --
-    def interval_function(self):
+    def interval_function(self, step_ends=False):
+        """RK4 over the interval: the end state, or (step_ends=True) the states after steps
+        1..steps-1 (the interior sub-step points of path_at_substeps), one column each."""
         nx, nu = self.nx, self.nu
         naug = nx + (1 if self.has_running else 0)
         xa = ca.SX.sym("xa", naug)
@@ -659,6 +670,7 @@ class Problem:
 
         h = 1.0 / self.steps
         z = xa
+        ends = []
         for i in range(self.steps):
             s = i * h
             k1 = g(s, z)
@@ -666,6 +678,11 @@ class Problem:
             k3 = g(s + 0.5 * h, z + (0.5 * h) * k2)
             k4 = g(s + h, z + h * k3)
             z = z + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            if i + 1 < self.steps:
+                ends.append(z[:nx])
+        if step_ends:
+            return ca.Function("interval_step_ends", [xa, q, q1, T, tau0, pp],
+                               [ca.horzcat(*ends) if ends else ca.SX.zeros(nx, 0)])
         return ca.Function("interval", [xa, q, q1, T, tau0, pp], [z])
 
     # -- the initial guess (convert.rs initial_guess, shooting/src/guess.rs) --
@@ -844,6 +861,26 @@ def build_nlp(p):
             g.append(c / ca.DM(p.path_scale))
             lbg += [a / s for a, s in zip(p.path_lo, p.path_scale)]
             ubg += [b / s for b, s in zip(p.path_hi, p.path_scale)]
+        if p.path_fn is not None and p.path_at_substeps and p.steps > 1:
+            # The interior step ends sigma_j = j / steps, j = 1..steps-1, of every interval
+            # (transcription.rs PathAtSubsteps): the RK4 state after the interval's first j
+            # steps from s_k, t = T (tau_k + sigma_j dtau), the control q_k (piecewise
+            # linear: interpolated at sigma_j); the node rows' bounds and scales.
+            E = p.interval_function(step_ends=True)
+            for k in range(N):
+                xa = xs[k]
+                if p.has_running:
+                    xa = ca.vertcat(xa, 0)
+                q0 = control_at(k)
+                q1 = control_at(k + 1) if p.linear_controls else q0
+                ends = E(xa, q0, q1, T, k / N, P)
+                for j in range(1, p.steps):
+                    sigma = j / p.steps
+                    u = q0 + (q1 - q0) * sigma if p.linear_controls else q0
+                    c = p.path_fn(T * (sigma / N + k / N), ends[:, j - 1], u, P)
+                    g.append(c / ca.DM(p.path_scale))
+                    lbg += [a / s for a, s in zip(p.path_lo, p.path_scale)]
+                    ubg += [b / s for b, s in zip(p.path_hi, p.path_scale)]
     if p.bnd_fn is not None:
         g.append(p.bnd_fn(xs[0], xs[N], T, P) / ca.DM(p.bnd_scale))
         lbg += [a / s for a, s in zip(p.bnd_lo, p.bnd_scale)]
@@ -904,10 +941,15 @@ def write_result(path, p, sol, stats, objective):
 
 
 def solve(path, intervals=None, repeat=1, expand="auto", max_iter=None, validity=True,
-          guess_result=None, result_path=None, ipopt_options=None, jit=False, jit_flags=None):
+          guess_result=None, result_path=None, ipopt_options=None, jit=False, jit_flags=None,
+          result_parameters=False):
     p = Problem(path, intervals, validity)
     if guess_result is not None:
         p.guess_spec = {"method": "result", "file": os.path.abspath(guess_result)}
+        if result_parameters:
+            # the result's static parameters even where the file gives a guess (ascent's
+            # `result` method keeps the file's guess): the result's whole point
+            p.p_guess_given = [None] * p.np
     if max_iter is not None:
         p.max_iterations = max_iter
     if expand == "auto":
@@ -994,6 +1036,9 @@ def main():
                     help="built-in vehicle: evaluate the model outside its validity range instead of returning NaN there")
     ap.add_argument("--guess-result", metavar="RESULT.json", default=None,
                     help="start from the nodes of a result file (ascent's `result` guess method) instead of the file's guess")
+    ap.add_argument("--result-parameters", action="store_true",
+                    help="with --guess-result: start the static parameters at the result file's values, "
+                         "also where the problem file gives a guess (ascent's result method keeps that guess)")
     ap.add_argument("--write-result", metavar="RESULT.json", default=None,
                     help="write the IPOPT solution's nodes as a result file (usable as ascent's `result` guess)")
     ap.add_argument("--ipopt", metavar="OPTION=VALUE", action="append", default=[],
@@ -1016,7 +1061,8 @@ def main():
     try:
         r = solve(a.problem, a.intervals, max(1, a.repeat), expand=a.expand, max_iter=a.max_iter,
                   validity=not a.no_validity, guess_result=a.guess_result, result_path=a.write_result,
-                  ipopt_options=extra, jit=a.jit, jit_flags=a.jit_flags.split() if a.jit_flags else None)
+                  ipopt_options=extra, jit=a.jit, jit_flags=a.jit_flags.split() if a.jit_flags else None,
+                  result_parameters=a.result_parameters)
     except InputError as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)

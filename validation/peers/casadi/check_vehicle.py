@@ -3,7 +3,9 @@
 
 1. Values: on a deterministic grid over the SSTO flight envelope (h 20,000-260,000 ft,
    V 4,000-30,000 ft/s, alpha -0.1..0.25 rad, phi 0..2, gamma -0.3..0.5 rad,
-   W 50,000-300,000 lb: random points plus points placed in every blend of the model), runs
+   W 50,000-300,000 lb: random points, those with phi above the vehicle file's
+   max_equivalence_ratio testing only the validity; plus points placed in every blend of the
+   model at phi <= max_equivalence_ratio, and three outside the validity range), runs
    `ascent vehicle --h --v --alpha --phi --gamma --weight` and compares every quantity of its
    JSON report (forces, coefficients, engine states, fuel flow, Isp, state rates) with the
    CasADi function: the maximum relative difference |a - b| / max(|a|, |b|) per quantity.
@@ -19,14 +21,21 @@ Exits 1 if a value differs by more than --tol (1e-9), if the validity differs, o
 derivative check fails (first derivatives vs differences 1e-7; Hessians 1e-9 between the two
 differentiations, 1e-6 vs differences). Exits 2 if the ascent binary is missing.
 
-Usage: check_vehicle.py [--ascent PATH] [--vehicle FILE] [--random N] [--tol T]
+--write-points FILE writes the port's values (not ascent's) of every report quantity at a
+fixed subset of the grid (the first 4 valid random points and WRITE_POINTS below; only points
+where both evaluate) to FILE as JSON, and exits without running the checks.
+
+Usage: check_vehicle.py [--ascent PATH] [--vehicle FILE] [--random N] [--tol T] [--write-points FILE]
 Build the binary first: cargo build --release -p ascent-cli
 """
 
 import argparse
+import datetime
 import json
 import math
 import os
+import platform
+import shlex
 import subprocess
 import sys
 import time
@@ -46,11 +55,12 @@ RATES = ["altitude_rate_ft_per_s", "velocity_rate_ft_per_s2", "flight_path_angle
 
 def run_ascent(binary, vehicle, z):
     """`ascent vehicle` at z = (h, V, gamma, W, alpha, phi): the report dict, or None if the
-    model refuses the condition (exit 2 with an error naming the input). Retries for a while
+    model refuses the condition (exit 2 with an error naming the input). vehicle None: the
+    built-in vehicle (no --vehicle). Retries for a while
     if the binary is missing or busy (it may be being rebuilt)."""
     h, v, gamma, w, alpha, phi = (repr(float(a)) for a in z)
     cmd = [binary, "vehicle", "--h", h, "--v", v, "--alpha", alpha, "--phi", phi,
-           "--gamma", gamma, "--weight", w, "--vehicle", vehicle]
+           "--gamma", gamma, "--weight", w] + (["--vehicle", vehicle] if vehicle else [])
     for attempt in range(60):
         try:
             p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
@@ -65,48 +75,173 @@ def run_ascent(binary, vehicle, z):
     raise RuntimeError(f"`{' '.join(cmd)}` failed: {p.stderr.strip()[-400:]}")
 
 
+GRID_SEED = 20251214
+
+
 def grid(n_random, p):
-    """(h, V, gamma, W, alpha, phi) points: random over the envelope, then placed ones."""
-    rng = np.random.default_rng(20251214)
+    """(h, V, gamma, W, alpha, phi) points: random over the envelope, then placed ones. The
+    placed points meant to be valid have phi <= max_equivalence_ratio of the parameters p
+    (ascent refuses phi above it): a point's nominal phi is capped there. None of the blends
+    they target depends on phi except the burned fraction smooth_min(phi, 1): the upper-surface
+    shock-expansion blend and the Prandtl-Meyer vacuum cap are aerodynamic, and the choking
+    cap is active at phi = 1 (choking_margin -0.89 at the calibrated vehicle)."""
+    phi_max = float(p["max_equivalence_ratio"])
+
+    def cap(phi):
+        return min(phi, phi_max)
+
+    rng = np.random.default_rng(GRID_SEED)
     lo = np.array([20_000.0, 4_000.0, -0.3, 50_000.0, -0.10, 0.0])
     hi = np.array([260_000.0, 30_000.0, 0.5, 300_000.0, 0.25, 2.0])
     pts = [tuple(lo + (hi - lo) * rng.random(6)) for _ in range(n_random)]
     named = []
     # The mission start and end conditions of the SSTO problems.
-    named.append(("SSTO start", (38_000.0, 5_800.0, 0.0, 300_000.0, 0.03, 0.6)))
-    named.append(("SSTO end", (200_000.0, 25_000.0, 0.0, 130_000.0, 0.03, 1.0)))
+    named.append(("SSTO start", (38_000.0, 5_800.0, 0.0, 300_000.0, 0.03, cap(0.6))))
+    named.append(("SSTO end", (200_000.0, 25_000.0, 0.0, 130_000.0, 0.03, cap(1.0))))
     # Atmosphere: inside each layer-boundary blend band (geopotential H_b - 250 and + 250).
     for j in range(1, len(hv.LAYERS)):
         for dh in (-250.0, 250.0):
             big_h = hv.LAYERS[j][0] + dh
             z = hv.GEOPOTENTIAL_RADIUS * big_h / (hv.GEOPOTENTIAL_RADIUS - big_h)
             if 20_000.0 <= z <= 260_000.0:
-                named.append((f"US76 band {j} {dh:+.0f} ft", (z, 14_000.0, 0.05, 150_000.0, 0.04, 1.0)))
+                named.append((f"US76 band {j} {dh:+.0f} ft", (z, 14_000.0, 0.05, 150_000.0, 0.04, cap(1.0))))
     # Shock / Prandtl-Meyer blend of the cowl (deflection alpha) and the upper surface
     # (deflection tau_u - alpha), and both branches either side.
     tau_u = hv.geometry(p)[1]
     for a in (-0.0099, -0.004, 0.0, 0.006, 0.0099, -0.02, 0.02):
-        named.append((f"cowl blend alpha {a}", (80_000.0, 9_000.0, 0.02, 200_000.0, a, 0.8)))
+        named.append((f"cowl blend alpha {a}", (80_000.0, 9_000.0, 0.02, 200_000.0, a, cap(0.8))))
     for da in (-0.0099, -0.003, 0.0, 0.005, 0.0099):
-        named.append((f"upper blend alpha tau_u{da:+}", (120_000.0, 16_000.0, 0.01, 180_000.0, tau_u + da, 1.2)))
-    # Burned fraction smooth min(phi, 1), phi = 0 (no Isp), phi = 2.
-    for ph in (0.0, 0.97, 1.0, 1.04, 2.0):
+        named.append((f"upper blend alpha tau_u{da:+}", (120_000.0, 16_000.0, 0.01, 180_000.0, tau_u + da, cap(1.2))))
+    # Burned fraction smooth_min(phi, 1, 0.05): phi = 0 (no Isp), inside the blend below 1 (0.9,
+    # 0.97), at the kink 1, and above it (1.04, 2: fuel beyond stoichiometric not burned) where
+    # max_equivalence_ratio allows (not at the calibrated vehicle's 1).
+    for ph in sorted({cap(ph) for ph in (0.0, 0.9, 0.97, 1.0, 1.04, 2.0)}):
         named.append((f"phi {ph}", (90_000.0, 11_000.0, 0.0, 160_000.0, 0.06, ph)))
     # Inlet pressure limit active (low altitude, high q), choking cap (low Mach), transitional
     # and laminar skin friction, near-vacuum Prandtl-Meyer cap (high Mach, large expansion).
-    named.append(("inlet pressure limit", (25_000.0, 9_000.0, 0.1, 250_000.0, 0.05, 1.0)))
-    named.append(("choking cap", (40_000.0, 5_500.0, 0.0, 300_000.0, 0.02, 1.5)))
-    named.append(("transitional Re", (100_000.0, 15_000.0, 0.0, 150_000.0, 0.03, 1.0)))
-    named.append(("laminar Re", (160_000.0, 25_000.0, 0.0, 150_000.0, 0.03, 1.0)))
-    named.append(("vacuum cap", (250_000.0, 29_900.0, 0.4, 60_000.0, 0.25, 2.0)))
-    # Corners of the box.
+    named.append(("inlet pressure limit", (25_000.0, 9_000.0, 0.1, 250_000.0, 0.05, cap(1.0))))
+    named.append(("choking cap", (40_000.0, 5_500.0, 0.0, 300_000.0, 0.02, cap(1.5))))
+    named.append(("transitional Re", (100_000.0, 15_000.0, 0.0, 150_000.0, 0.03, cap(1.0))))
+    named.append(("laminar Re", (160_000.0, 25_000.0, 0.0, 150_000.0, 0.03, cap(1.0))))
+    named.append(("vacuum cap", (250_000.0, 29_900.0, 0.4, 60_000.0, 0.25, cap(2.0))))
+    # Corners of the box (phi: 0 and max_equivalence_ratio).
     named.append(("low corner", (20_000.0, 6_000.0, -0.3, 50_000.0, -0.1, 0.0)))
-    named.append(("high corner", (260_000.0, 30_000.0, 0.5, 300_000.0, 0.25, 2.0)))
+    named.append(("high corner", (260_000.0, 30_000.0, 0.5, 300_000.0, 0.25, cap(2.0))))
     # Outside the validity range: Mach < 4.5, alpha and phi beyond their limits.
-    named.append(("invalid: Mach < 4.5", (100_000.0, 4_000.0, 0.0, 150_000.0, 0.03, 1.0)))
-    named.append(("invalid: alpha > alpha_max", (100_000.0, 10_000.0, 0.0, 150_000.0, 0.26, 1.0)))
-    named.append(("invalid: phi > 2", (100_000.0, 10_000.0, 0.0, 150_000.0, 0.03, 2.1)))
+    named.append(("invalid: Mach < 4.5", (100_000.0, 4_000.0, 0.0, 150_000.0, 0.03, cap(1.0))))
+    named.append(("invalid: alpha > alpha_max", (100_000.0, 10_000.0, 0.0, 150_000.0, 0.26, cap(1.0))))
+    named.append(("invalid: phi > max_equivalence_ratio",
+                  (100_000.0, 10_000.0, 0.0, 150_000.0, 0.03, phi_max + 0.1)))
     return [(f"random {i}", z) for i, z in enumerate(pts)] + named
+
+
+# The grid points whose port values --write-points writes (labels of grid()), in this order,
+# after the first WRITE_RANDOM valid random points.
+WRITE_RANDOM = 4
+WRITE_POINTS = (
+    "SSTO start", "SSTO end",
+    "US76 band 1 -250 ft", "US76 band 2 +250 ft", "US76 band 3 -250 ft", "US76 band 4 +250 ft",
+    "US76 band 5 -250 ft", "US76 band 6 +250 ft",
+    "cowl blend alpha -0.02", "cowl blend alpha -0.0099", "cowl blend alpha 0.0",
+    "cowl blend alpha 0.0099", "cowl blend alpha 0.02",
+    "upper blend alpha tau_u-0.0099", "upper blend alpha tau_u+0.0", "upper blend alpha tau_u+0.0099",
+    "phi 0.0", "phi 0.97", "phi 1.0",
+    "inlet pressure limit", "choking cap", "transitional Re", "laminar Re", "vacuum cap",
+    "low corner", "high corner",
+)
+# The input echoes of the `ascent vehicle` report (not computed by the port).
+REPORT_INPUTS = ("altitude_ft", "velocity_ft_per_s", "alpha_rad", "phi", "weight_lb", "flight_path_angle_rad")
+
+
+def write_points(path, binary, vehicle, p, points):
+    """The port's report values at the WRITE_POINTS subset of `points`, as a JSON file."""
+    report_fn, _ = hv.report_function(p, validity_nan=False)
+    rates_fn = hv.rates_function(p, validity_nan=True)
+    fields = list(hv.REPORT_FIELDS.keys())
+    by_label = dict(points)
+    # The phi sweep's labels depend on max_equivalence_ratio (a file below 1 has no "phi 1.0").
+    missing = [l for l in WRITE_POINTS if l not in by_label and not l.startswith("phi ")]
+    if missing:
+        raise SystemExit(f"error: --write-points: not in the grid: {missing}")
+    chosen = ([(l, z) for l, z in points if l.startswith("random")]
+              + [(l, by_label[l]) for l in WRITE_POINTS if l in by_label])
+    out_points, worst, builtin_same, omitted, randoms = [], (0.0, None), 0, set(), 0
+    for label, z in chosen:
+        if label.startswith("random") and randoms == WRITE_RANDOM:
+            continue
+        ref = run_ascent(binary, vehicle, z)
+        x, u = list(z[:4]), list(z[4:])
+        if ref is None or not np.all(np.isfinite(np.array(rates_fn(x, u)))):
+            continue  # only points where both evaluate
+        randoms += label.startswith("random")
+        extra = set(ref) - set(fields) - set(REPORT_INPUTS)
+        if extra:
+            raise SystemExit(f"error: `ascent vehicle` reports fields the port does not compute: {sorted(extra)}")
+        builtin_same += run_ascent(binary, None, z) == ref
+        _, rep = report_fn(x, u)
+        values = {}
+        for k, b in zip(fields, np.array(rep).ravel()):
+            b = float(b)
+            if ref[k] is None or not math.isfinite(b):  # Isp, E-dot/W_f-dot at phi = 0
+                omitted.add(k)
+                continue
+            values[k] = b
+            d = abs(ref[k] - b)
+            rel = 0.0 if d == 0.0 else d / max(abs(ref[k]), abs(b))
+            if rel > worst[0]:
+                worst = (rel, f"{k} at {label}")
+        h, v, gamma, w, alpha, phi = (float(c) for c in z)
+        out_points.append({"label": label,
+                           "inputs": {"h_ft": h, "v_ft_per_s": v, "alpha_rad": alpha, "phi": phi,
+                                      "gamma_rad": gamma, "weight_lb": w},
+                           "values": values})
+    rel_vehicle = os.path.relpath(os.path.abspath(vehicle), ROOT)
+    default_file = os.path.abspath(vehicle) == os.path.join(ROOT, "problems", "vehicles", "generic-hypersonic.json")
+    n = len(out_points)
+    description = (
+        "Values of the CasADi port of the built-in generic hypersonic vehicle "
+        "(validation/peers/casadi/hypersonic_vehicle.py, report_function), not ascent's, at "
+        f"{n} points of check_vehicle.py's grid (random points with the fixed seed {GRID_SEED}): the first {WRITE_RANDOM} valid random "
+        "points and placed ones (the SSTO start and end, inside the six US76 blend bands, across the "
+        "cowl's and the upper surface's shock-expansion blends, phi = 0, 0.97 (inside the blend of the "
+        "burned fraction smooth_min(phi, 1)) and 1, the inlet pressure limit, the choking cap, "
+        "transitional and laminar skin friction, the Prandtl-Meyer vacuum cap, the corners of the "
+        "box; their phi at most the file's max_equivalence_ratio); each point's label is its name in "
+        "check_vehicle.py. "
+        "Only points where both `ascent vehicle` and the port evaluate (inside the model's validity "
+        "range). inputs: the `ascent vehicle` flags --h --v --alpha --phi --gamma --weight. values: "
+        "keyed by the field names of the `ascent vehicle` JSON report, every field except the input "
+        "echoes" + (f" and, where ascent reports null (phi = 0), {', '.join(sorted(omitted))}" if omitted else "")
+        + f". At these points the values differ from `ascent vehicle --vehicle {rel_vehicle}` "
+        f"(the binary named by --ascent) by at most {worst[0]:.1e} relative ({worst[1]}). "
+        + (("vehicle: the parameter file given to the port and to `ascent vehicle --vehicle`. "
+            "`ascent vehicle` without --vehicle uses the compiled-in defaults "
+            "(VehicleParameters::default() in crates/vehicle/src/parameters.rs), which are identical "
+            "to this file (asserted by the test parameter_file_equals_the_defaults in "
+            "crates/vehicle/tests/parameters.rs); its report without --vehicle is identical to the "
+            f"one with it at {builtin_same} of the {n} points.")
+           if default_file else
+           ("vehicle: the parameter file given to the port and to `ascent vehicle --vehicle`; "
+            "`ascent vehicle` without --vehicle uses the built-in defaults "
+            "(problems/vehicles/generic-hypersonic.json), not this file.")))
+    argv = [os.path.relpath(os.path.abspath(sys.argv[0]), os.getcwd())] + sys.argv[1:]
+    doc = {
+        "description": description,
+        "python_version": platform.python_version(),
+        "casadi_version": ca.__version__,
+        "command": " ".join(shlex.quote(x) for x in ["python3"] + argv),
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "vehicle": rel_vehicle,
+        "points": out_points,
+    }
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(doc, f, indent=1)
+        f.write("\n")
+    os.replace(tmp, path)
+    print(f"wrote {n} points ({len(fields) - len(omitted)}-{len(fields)} values each) to {path}; "
+          f"max relative difference to ascent {worst[0]:.2e} ({worst[1]}); "
+          f"ascent without --vehicle identical at {builtin_same} of {n}")
 
 
 def main():
@@ -115,6 +250,8 @@ def main():
     ap.add_argument("--vehicle", default=os.path.join(ROOT, "problems", "vehicles", "generic-hypersonic.json"))
     ap.add_argument("--random", type=int, default=60, help="random points (plus about 40 placed ones)")
     ap.add_argument("--tol", type=float, default=1e-9, help="largest allowed relative difference of a value")
+    ap.add_argument("--write-points", metavar="FILE",
+                    help="write the port's values at about 30 fixed valid grid points to FILE (JSON) and exit")
     a = ap.parse_args()
     if not os.path.exists(a.ascent):
         print(f"error: {a.ascent} not found; build it with `cargo build --release -p ascent-cli`", file=sys.stderr)
@@ -134,6 +271,9 @@ def main():
 
     # ---- 1. values ----
     points = grid(a.random, p)
+    if a.write_points:
+        write_points(a.write_points, a.ascent, a.vehicle, p, points)
+        return
     worst = {k: (0.0, None) for k in fields}
     valid_points, invalid_points = 0, 0
     for label, z in points:

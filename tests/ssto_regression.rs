@@ -171,6 +171,21 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
             &full.trajectory.velocity_altitude(),
             &refined.solve.trajectory.velocity_altitude(),
         );
+        if p.problem.name() == "min-fuel" {
+            let t = &full.trajectory;
+            time_histories_draw_their_series(
+                &a.3.join("fig7-min-fuel-time-histories.svg"),
+                &t.time,
+                &[
+                    ("altitude h (ft)", &t.altitude),
+                    ("velocity V (ft/s)", &t.velocity),
+                    ("flight-path angle (rad)", &t.flight_path_angle),
+                    ("angle of attack (rad)", &full.alpha_rad),
+                    ("fuel equivalence ratio phi", &full.phi),
+                    ("weight W (lb)", &t.weight),
+                ],
+            );
+        }
     }
     assert_eq!(a.0, b.0, "REPORT.md depends on the timings");
     assert_eq!(a.1, b.1, "comparison.json depends on the timings");
@@ -423,4 +438,66 @@ fn figure_draws_its_series(
         "{}: the dashes start at the launch point",
         file.display()
     );
+}
+
+/// The Fig. 7 analog draws each named history as one black line of one point per sample, in
+/// its own panel, in order: its pixels are an affine image of (time, value) (least squares,
+/// every point within 1.5 px; time to the right, values up), and the panel's label is there.
+fn time_histories_draw_their_series(
+    file: &std::path::Path,
+    time: &[f64],
+    series: &[(&str, &[f64])],
+) {
+    let svg = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let lines: Vec<Polyline> = polylines(&svg)
+        .into_iter()
+        .filter(|(stroke, width, p)| stroke == "#000000" && width == "2" && p.len() > 10)
+        .collect();
+    assert!(
+        lines.len() >= series.len(),
+        "{}: {} history lines",
+        file.display(),
+        lines.len()
+    );
+    // least-squares affine fit of pixels to data; the largest residual and the slope
+    let fit = |data: &[f64], pixels: &[f64]| -> (f64, f64) {
+        let n = data.len() as f64;
+        let (md, mp) = (data.iter().sum::<f64>() / n, pixels.iter().sum::<f64>() / n);
+        let var: f64 = data.iter().map(|d| (d - md).powi(2)).sum();
+        let slope = data
+            .iter()
+            .zip(pixels)
+            .map(|(d, p)| (d - md) * (p - mp))
+            .sum::<f64>()
+            / var;
+        let worst = data
+            .iter()
+            .zip(pixels)
+            .map(|(d, p)| (mp + slope * (d - md) - p).abs())
+            .fold(0.0, f64::max);
+        (worst, slope)
+    };
+    for ((label, values), (_, _, points)) in series.iter().zip(&lines) {
+        assert!(svg.contains(label), "{}: no panel {label}", file.display());
+        assert_eq!(
+            points.len(),
+            time.len(),
+            "{}: {label} points",
+            file.display()
+        );
+        let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+        let ys: Vec<f64> = points.iter().map(|p| p.1).collect();
+        let (x_residual, x_slope) = fit(time, &xs);
+        let (y_residual, y_slope) = fit(values, &ys);
+        assert!(
+            x_slope > 0.0 && x_residual <= 1.5,
+            "{}: {label}: time axis off by {x_residual} px",
+            file.display()
+        );
+        assert!(
+            y_slope < 0.0 && y_residual <= 1.5,
+            "{}: {label}: values off by {y_residual} px",
+            file.display()
+        );
+    }
 }

@@ -62,13 +62,13 @@ const CASES: &[Case] = &[
     // Maurer & Augustin, PSOPT; 3.3e-4 (IPOPT 22)
     Case { name: "rayleigh-mixed", iterations: 12, published: 44.8044, published_tolerance: 1e-3 },
     // COPS 3.0; 2.6e-4 at N = 50 (IPOPT 21)
-    Case { name: "robot-arm", iterations: 15, published: 9.14101, published_tolerance: 5e-4 },
+    Case { name: "robot-arm", iterations: 10, published: 9.14101, published_tolerance: 5e-4 },
     // Betts Example 6.2 (q <= 70 BTU/ft^2/s at the nodes); 2.2e-3 (IPOPT 33)
     Case { name: "shuttle-reentry-heating", iterations: 21, published: 0.534516, published_tolerance: 5e-3 },
     // Betts Example 6.1; 5.2e-5 (IPOPT 27)
     Case { name: "shuttle-reentry", iterations: 25, published: 0.595876, published_tolerance: 2e-4 },
     // Ledzewicz & Schaettler, GPOPS-II; 5.1e-5 (IPOPT 19)
-    Case { name: "tumor-anti-angiogenesis", iterations: 84, published: 7571.6712, published_tolerance: 2e-4 },
+    Case { name: "tumor-anti-angiogenesis", iterations: 30, published: 7571.6712, published_tolerance: 2e-4 },
     // PROPT Case Study 6.1; 5.9e-5 (IPOPT 14)
     Case { name: "van-der-pol", iterations: 4, published: 2.867259538, published_tolerance: 2e-4 },
 ];

@@ -82,6 +82,15 @@ const REFINEMENT_STEPS: usize = 10;
 /// Relative tolerance of the refined KKT residual, of the constraint rows outside the working
 /// set and of the sign of the working set's inequality multipliers.
 const PREDICTION_TOLERANCE: f64 = 1e-10;
+/// Relative violation of a variable's bound outside the working set below which it does not
+/// enter (IPOPT relaxes every bound by its `bound_relax_factor`, 1e-8, the same way; the
+/// trial point is clamped into the bounds). A bound implied by other rows of the working set
+/// (tumor anti-angiogenesis: the state bound y <= 15 at node k + 1 and the control bound
+/// u_k >= 0 with y' = u) leaves it for its negative multiplier and is then violated by
+/// rounding, 1e-10 to 1e-8: at 1e-10 every prediction failed and the QPs went to Clarabel,
+/// whose multipliers split between the dependent rows (84 iterations, linear in the last
+/// 60); at 1e-8 30 iterations, robot arm 15 -> 10, the other suite and SSTO files unchanged.
+const BOUND_VIOLATION_TOLERANCE: f64 = 1e-8;
 
 /// Working-set revisions (factorizations) per QP at most before Clarabel takes over: about
 /// the interior-point iterations Clarabel takes on these QPs (12-15), so a try that runs out
@@ -210,6 +219,9 @@ pub(crate) struct ActiveSetKkt {
     /// (multiplier of either sign); their lower rows never are.
     fixed_upper: Vec<bool>,
     fixed_lower: Vec<bool>,
+    /// First row of the variables' bounds (rows from here on are bounds: a trial point is
+    /// clamped into them); `rows` when none are marked ([`Self::set_bound_rows`]).
+    first_bound_row: usize,
     /// The predicted working set (per row), if a QP has been solved.
     working: Option<Vec<bool>>,
     /// The prediction an accepted [`Self::try_solve`] replaced, until the next solve.
@@ -362,6 +374,7 @@ impl ActiveSetKkt {
             diagonal_position,
             partner,
             fixed_upper,
+            first_bound_row: rows,
             fixed_lower,
             working: None,
             replaced: None,
@@ -378,6 +391,12 @@ impl ActiveSetKkt {
             shift_rule: LIMITED_SHIFTS,
             factorizations: 0,
         }
+    }
+
+    /// Marks the rows from `start` on as the variables' bounds (for
+    /// [`BOUND_VIOLATION_TOLERANCE`]).
+    pub fn set_bound_rows(&mut self, start: usize) {
+        self.first_bound_row = start.min(self.rows);
     }
 
     /// Predicts the working set from a QP solution: the equality rows, and each inequality
@@ -910,12 +929,20 @@ impl ActiveSetKkt {
             ad[r] += v * step[j];
         }
         let zmax = z.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
+        let violation_tolerance = |r: usize| {
+            if r >= self.first_bound_row {
+                BOUND_VIOLATION_TOLERANCE
+            } else {
+                PREDICTION_TOLERANCE
+            }
+        };
         (self.equalities..self.rows)
             .filter(|&r| !self.fixed_upper[r] && !self.fixed_lower[r])
             .filter_map(|r| {
                 if working[r] && z[r] < -PREDICTION_TOLERANCE * zmax {
                     Some((r, RowChange::Leaves(-z[r])))
-                } else if !working[r] && ad[r] - b[r] > PREDICTION_TOLERANCE * (1.0 + b[r].abs()) {
+                } else if !working[r] && ad[r] - b[r] > violation_tolerance(r) * (1.0 + b[r].abs())
+                {
                     Some((r, RowChange::Enters((ad[r] - b[r]) / (1.0 + b[r].abs()))))
                 } else {
                     None

@@ -323,7 +323,10 @@ impl QpSubproblem {
                     }
                 }
             }
-            ActiveSetKkt::new(&hessian_layout, &a_plain.layout, ne, &pairs, &fixed_pairs)
+            let mut kkt =
+                ActiveSetKkt::new(&hessian_layout, &a_plain.layout, ne, &pairs, &fixed_pairs);
+            kkt.set_bound_rows(bu0);
+            kkt
         });
         // elastic: slack columns n + i (p_i) and n + m + i (q_i), rows `rows + ...`
         for i in 0..m {

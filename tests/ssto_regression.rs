@@ -179,8 +179,8 @@ fn energy_state_and_full_dynamic_results_match_the_baselines() {
                 &[
                     ("altitude h (ft)", &t.altitude),
                     ("velocity V (ft/s)", &t.velocity),
-                    ("flight-path angle (rad)", &t.flight_path_angle),
-                    ("angle of attack (rad)", &full.alpha_rad),
+                    ("flight-path angle (deg)", &degrees(&t.flight_path_angle)),
+                    ("angle of attack (deg)", &degrees(&full.alpha_rad)),
                     ("fuel equivalence ratio phi", &full.phi),
                     ("weight W (lb)", &t.weight),
                 ],
@@ -500,4 +500,9 @@ fn time_histories_draw_their_series(
             file.display()
         );
     }
+}
+
+/// Angles (rad) in degrees.
+fn degrees(radians: &[f64]) -> Vec<f64> {
+    radians.iter().map(|a| a.to_degrees()).collect()
 }

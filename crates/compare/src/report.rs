@@ -180,7 +180,7 @@ fn write_atomically(file: &Path, text: &str) -> Result<(), String> {
 /// Index of the axial-acceleration panel in [`history_panels`].
 const AXIAL_ACCELERATION_PANEL: usize = 6;
 
-/// h, V, gamma, alpha, phi, W, axial acceleration and fuel flow along a full solution.
+/// h, V, gamma, alpha (deg), phi, W, axial acceleration and fuel flow along a full solution.
 fn history_panels(
     full: &crate::comparison::FullSolve,
     vehicle: &VehicleParameters,
@@ -213,13 +213,19 @@ fn history_panels(
     vec![
         panel("altitude h (ft)", t.altitude.clone()),
         panel("velocity V (ft/s)", t.velocity.clone()),
-        panel("flight-path angle (rad)", t.flight_path_angle.clone()),
-        panel("angle of attack (rad)", full.alpha_rad.clone()),
+        // in degrees, as the paper and the SSTO files' display_unit give them
+        panel("flight-path angle (deg)", degrees(&t.flight_path_angle)),
+        panel("angle of attack (deg)", degrees(&full.alpha_rad)),
         panel("fuel equivalence ratio phi", full.phi.clone()),
         panel("weight W (lb)", t.weight.clone()),
         panel("axial acceleration (Th_inst - D)/W (g)", accel),
         panel("fuel flow (lb/s)", fuel_flow),
     ]
+}
+
+/// Angles (rad) in degrees.
+fn degrees(radians: &[f64]) -> Vec<f64> {
+    radians.iter().map(|a| a.to_degrees()).collect()
 }
 
 /// Change of the kinetic part V^2/(2 g0) of the energy height over the climb (ft).

@@ -109,8 +109,6 @@ fn same_nlp_optima() -> Vec<(String, f64)> {
 #[test]
 fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
     let optima = same_nlp_optima();
-    let dir = std::env::temp_dir().join(format!("ascent-suite-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
     let mut failures = Vec::new();
     for case in CASES {
         let file = format!("problems/benchmarks/{}.json", case.name);
@@ -121,13 +119,7 @@ fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
             solver.keys().all(|k| k == "max_iterations"),
             "{file} sets solver options beyond max_iterations: {solver:?}"
         );
-        let out = dir.join(format!("{}.result.json", case.name));
-        let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
-            .args(["solve", root().join(&file).to_str().unwrap(), "-o"])
-            .arg(&out)
-            .output()
-            .expect("run the ascent binary");
-        let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let (code, r) = solve(&file, case.name);
         let objective = r["objective"].as_f64().unwrap();
         let reference = optima
             .iter()
@@ -141,13 +133,8 @@ fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
             "{:26} {} {:3} iterations, {objective:.12e}: {same_nlp:.1e} from IPOPT, {published:.1e} from the published {}",
             case.name, r["status"], iterations, case.published
         );
-        if o.status.code() != Some(0) || r["status"] != "Converged" {
-            failures.push(format!(
-                "{}: {} (exit {:?})",
-                case.name,
-                r["status"],
-                o.status.code()
-            ));
+        if code != Some(0) || r["status"] != "Converged" {
+            failures.push(format!("{}: {} (exit {:?})", case.name, r["status"], code));
         }
         if same_nlp > SAME_NLP_TOLERANCE {
             failures.push(format!(
@@ -180,26 +167,12 @@ fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
 fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
     let path = root().join("validation/reference/same-nlp-optima-ssto.json");
     let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let dir = std::env::temp_dir().join(format!("ascent-suite-ssto-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
     for (name, iterations) in [("ssto-min-fuel", 70), ("ssto-min-time", 28)] {
         let file = format!("problems/{name}.json");
-        let optimum = reference["results"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|r| r["file"] == file.as_str())
-            .unwrap_or_else(|| panic!("no same-NLP optimum for {file}"))["objective"]
-            .as_f64()
-            .unwrap();
-        let out = dir.join(format!("{name}.result.json"));
-        let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
-            .args(["solve", root().join(&file).to_str().unwrap(), "-o"])
-            .arg(&out)
-            .output()
-            .expect("run the ascent binary");
-        assert_eq!(o.status.code(), Some(0), "{name}");
-        let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let entry = optimum_entry(&reference, &file);
+        let optimum = entry["objective"].as_f64().unwrap();
+        let (code, r) = solve(&file, name);
+        assert_eq!(code, Some(0), "{name}");
         assert_eq!(r["status"], "Converged", "{name}");
         let objective = r["objective"].as_f64().unwrap();
         let distance = (objective - optimum).abs() / optimum.abs();
@@ -212,9 +185,7 @@ fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
             // the final time is not the objective: the fuel is flat in it near the optimum,
             // so it agrees to the measured 9.3e-7 (the objectives to 9.0e-8)
             let tf = r["final_time"].as_f64().unwrap();
-            let reference = optimum_entry(&reference, &file)["final_time"]
-                .as_f64()
-                .unwrap();
+            let reference = entry["final_time"].as_f64().unwrap();
             let distance = (tf - reference).abs() / reference;
             assert!(
                 distance <= 2e-6,

@@ -227,6 +227,12 @@ def test_a_multi_phase_result_has_its_phases_with_their_own_samples(root):
         assert a.nodes.times[-1] == b.nodes.times[0]
         assert a.dense.times[-1] == pytest.approx(b.dense.times[0], rel=1e-14)
     assert [len(p.nodes.times) for p in r.phases] == [11, 31, 11]
+    # each phase's uniform grid, as fractions of its duration
+    assert [p.grid for p in r.phases] == [
+        pytest.approx([0.1] * 10, rel=1e-12),
+        pytest.approx([1 / 30] * 30, rel=1e-12),
+        pytest.approx([0.1] * 10, rel=1e-12),
+    ]
     assert sum(len(p.nodes.times) for p in r.phases) == len(r.times)
     assert sum(len(p.dense.times) for p in r.phases) == len(r.dense.times)
     # the phases' control bounds: the nodes with a control of their own (all but the last)

@@ -147,6 +147,11 @@ fn solved(s: &ascent_shooting::OcpSolution) -> bool {
     )
 }
 
+/// The shooting intervals of a solution (a link between phases is not one).
+fn shooting_intervals(s: &ascent_shooting::OcpSolution) -> usize {
+    s.interval_errors.len() - s.phases.len().saturating_sub(1)
+}
+
 fn largest_error(s: &ascent_shooting::OcpSolution) -> f64 {
     s.interval_errors
         .iter()
@@ -174,9 +179,18 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
         };
         progress.step(&compiled.name);
         compiled.options.sqp.verbosity = 0;
-        let file_n = compiled.options.transcription.intervals;
-        compiled.options.refinement =
-            Some(ascent_shooting::MeshRefinement::to_tolerance(tolerance));
+        // with phases: their intervals, each phase's share kept on the uniform grids
+        let file_phase_intervals: Vec<usize> = compiled
+            .problem
+            .phases
+            .iter()
+            .map(|p| p.intervals)
+            .collect();
+        let file_n = if file_phase_intervals.is_empty() {
+            compiled.options.transcription.intervals
+        } else {
+            file_phase_intervals.iter().sum()
+        };
         let user_objective = |c: &ascent_problem::CompiledProblem,
                               s: &ascent_shooting::OcpSolution| {
             ResultFile::new(c, s).objective.unwrap_or(f64::NAN)
@@ -206,9 +220,20 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
         let refined_objective = user_objective(&compiled, &refined);
         compiled.options.refinement = None;
         compiled.options.transcription.grid.clear();
+        for phase in &mut compiled.problem.phases {
+            phase.grid.clear();
+        }
         // (N, median time, solution) of the uniform grids tried
         let mut uniform = |n: usize| -> Result<(f64, ascent_shooting::OcpSolution), String> {
             compiled.options.transcription.intervals = n;
+            for (phase, &n0) in compiled
+                .problem
+                .phases
+                .iter_mut()
+                .zip(&file_phase_intervals)
+            {
+                phase.intervals = ((n * n0) as f64 / file_n as f64).round().max(1.0) as usize;
+            }
             timed(&compiled, args.repeat)
         };
         let mut found = None;
@@ -248,8 +273,8 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
         }
         let iterations: usize = outcome.meshes.iter().map(|m| m.iterations).sum();
         let (un, uobj, uit, utime, ratio) = match &found {
-            Some((n, t, s)) => (
-                n.to_string(),
+            Some((_, t, s)) => (
+                shooting_intervals(s).to_string(),
                 format!("{:.8e}", user_objective(&compiled, s)),
                 s.iterations.to_string(),
                 format!("{t:.3}"),
@@ -268,7 +293,7 @@ fn run_refinement(args: &BenchArgs, tolerance: f64) -> u8 {
             compiled.name,
             file_n,
             outcome.meshes.len(),
-            refined.interval_errors.len(),
+            shooting_intervals(&refined),
             refined.status,
             if outcome.tolerance_met { "" } else { " (tolerance not met)" },
             refined_objective,

@@ -182,3 +182,123 @@ fn the_mesh_plot_draws_every_interval_and_the_tolerance() {
         assert!(svg.contains(label), "{label} not in the plot");
     }
 }
+
+/// The brachistochrone of problems/benchmarks/brachistochrone.json in two phases, split
+/// where x = 0.5 ft (an event at a time the optimizer chooses), 20 intervals each.
+fn two_phase_brachistochrone() -> Value {
+    let file = root().join("problems/benchmarks/brachistochrone.json");
+    let mut p: Value = serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    let o = p.as_object_mut().unwrap();
+    o.remove("final");
+    o.remove("final_time");
+    o.remove("$schema");
+    o.insert("transcription".into(), serde_json::json!({"intervals": 20}));
+    o.insert(
+        "phases".into(),
+        serde_json::json!([
+            {"name": "first half", "duration": {"lower": 0.001, "upper": 5, "guess": 0.25},
+             "final": {"x": 0.5}},
+            {"name": "second half", "duration": {"lower": 0.001, "upper": 5, "guess": 0.25},
+             "final": {"x": 1}}
+        ]),
+    );
+    p
+}
+
+/// Mesh refinement of a multi-phase problem refines each phase's grid: the two-phase
+/// brachistochrone from 20 + 20 intervals reaches the analytic minimum time sqrt(pi / g)
+/// (0.312480130708665 s; measured 1.3e-7 relative) with every interval within 1e-6, each
+/// mesh after the first warm-started (at most 3 SQP iterations), and each phase's final grid
+/// in the result; given back as the phases' `grid`, it is solved from the file's guess to
+/// the same optimum.
+#[test]
+fn refinement_refines_every_phase() {
+    let d = scratch("phases");
+    let file = d.join("two-phase.json");
+    std::fs::write(&file, two_phase_brachistochrone().to_string()).unwrap();
+    let out = d.join("refined.json");
+    let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r = read(&out);
+    let exact = (std::f64::consts::PI / 32.174f64).sqrt();
+    let objective = number(&r["objective"]);
+    assert!(
+        (objective - exact).abs() / exact < 1e-6,
+        "{objective} against {exact}"
+    );
+    let refinement = &r["mesh"]["refinement"];
+    assert_eq!(refinement["tolerance_met"], true, "{refinement}");
+    let meshes = refinement["meshes"].as_array().unwrap();
+    assert_eq!(meshes[0]["intervals"], 40);
+    assert!(meshes.len() >= 3, "{refinement}");
+    for m in &meshes[1..] {
+        assert!(number(&m["iterations"]) <= 3.0, "not warm-started: {m}");
+    }
+    assert!(number(&r["mesh"]["max_error"]) <= 1e-6);
+    let phases = r["phases"].as_array().unwrap();
+    let mut total = 0;
+    let mut problem = two_phase_brachistochrone();
+    for (j, phase) in phases.iter().enumerate() {
+        let grid = phase["grid"].as_array().unwrap();
+        let n = grid.len();
+        assert_eq!(
+            number(&phase["last_node"]) - number(&phase["first_node"]),
+            n as f64
+        );
+        let sum: f64 = grid.iter().map(number).sum();
+        assert!((sum - 1.0).abs() < 1e-12, "phase {j}: {sum}");
+        total += n;
+        problem["phases"][j]["intervals"] = n.into();
+        problem["phases"][j]["grid"] = phase["grid"].clone();
+    }
+    assert_eq!(meshes.last().unwrap()["intervals"], total);
+    let given = d.join("given-grids.json");
+    std::fs::write(&given, problem.to_string()).unwrap();
+    let again_out = d.join("given.json");
+    let o = ascent_solve(&given, &again_out, &[]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let again = number(&read(&again_out)["objective"]);
+    assert!(
+        (again - objective).abs() / objective < 1e-9,
+        "{again} against {objective}"
+    );
+}
+
+/// Delta III (Betts 6.15, four phases with mass drops) refined to 1e-6 from its 100 intervals
+/// reaches Betts' 7529.712 kg to 5e-6 relative (measured 1.3e-6 at 627 intervals), where the
+/// file's uniform 100 intervals are 7.3e-5 below.
+#[test]
+fn delta_iii_refined_reaches_betts_optimum() {
+    let d = scratch("delta-iii");
+    let file = root().join("problems/benchmarks/delta-iii-launch.json");
+    let out = d.join("refined.json");
+    let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r = read(&out);
+    let betts = 7529.712;
+    let objective = number(&r["objective"]);
+    assert!(
+        (objective - betts).abs() / betts < 5e-6,
+        "{objective} against {betts}"
+    );
+    let meshes = r["mesh"]["refinement"]["meshes"].as_array().unwrap();
+    let first = number(&meshes[0]["objective"]);
+    assert!((first - betts).abs() / betts > 5e-5, "{first}");
+    assert_eq!(r["mesh"]["refinement"]["tolerance_met"], true);
+    assert_eq!(r["phases"].as_array().unwrap().len(), 4);
+}

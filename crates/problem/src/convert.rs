@@ -1118,31 +1118,12 @@ fn transcription_options(t: &TranscriptionSpec) -> Result<TranscriptionOptions, 
             ));
         }
     }
-    if !t.grid.is_empty() {
-        if t.grid.len() != t.intervals {
-            return Err(InputError::new(
-                "transcription.grid",
-                format!(
-                    "has {} interval fractions but transcription.intervals = {}; give one per interval or remove the grid for a uniform one",
-                    t.grid.len(),
-                    t.intervals
-                ),
-            ));
-        }
-        if let Some(i) = t.grid.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
-            return Err(InputError::new(
-                format!("transcription.grid[{i}]"),
-                format!("= {}; interval fractions must be > 0", t.grid[i]),
-            ));
-        }
-        let sum: f64 = t.grid.iter().sum();
-        if (sum - 1.0).abs() > 1e-9 {
-            return Err(InputError::new(
-                "transcription.grid",
-                format!("sums to {sum}; the interval fractions must sum to 1"),
-            ));
-        }
-    }
+    check_grid(
+        "transcription.grid",
+        &t.grid,
+        t.intervals,
+        "transcription.intervals",
+    )?;
     if let Some(r) = &t.refinement {
         if !(r.tolerance.is_finite() && r.tolerance > 0.0) {
             return Err(InputError::new(
@@ -1528,4 +1509,40 @@ fn initial_guess(
             })
         }
     }
+}
+
+/// Checks a grid of interval fractions at `field` for `intervals` intervals (named by
+/// `intervals_field`): empty, or one finite positive fraction per interval, summing to 1.
+pub(crate) fn check_grid(
+    field: &str,
+    grid: &[f64],
+    intervals: usize,
+    intervals_field: &str,
+) -> Result<(), InputError> {
+    if grid.is_empty() {
+        return Ok(());
+    }
+    if grid.len() != intervals {
+        return Err(InputError::new(
+            field,
+            format!(
+                "has {} interval fractions but {intervals_field} = {intervals}; give one per interval or remove the grid for a uniform one",
+                grid.len()
+            ),
+        ));
+    }
+    if let Some(i) = grid.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(InputError::new(
+            format!("{field}[{i}]"),
+            format!("= {}; interval fractions must be > 0", grid[i]),
+        ));
+    }
+    let sum: f64 = grid.iter().sum();
+    if (sum - 1.0).abs() > 1e-9 {
+        return Err(InputError::new(
+            field,
+            format!("sums to {sum}; the interval fractions must sum to 1"),
+        ));
+    }
+    Ok(())
 }

@@ -75,6 +75,10 @@ pub struct PhaseSpec {
     /// Shooting intervals of the phase (default `transcription.intervals`).
     #[serde(default)]
     pub intervals: Option<usize>,
+    /// Interval lengths as fractions of the phase (one per interval, summing to 1; empty:
+    /// uniform), e.g. a refined result's `phases[j].grid`.
+    #[serde(default)]
+    pub grid: Vec<f64>,
     /// Values of `model.constants` in this phase (by name; each must be a model constant).
     #[serde(default)]
     pub constants: BTreeMap<String, ConstantSpec>,

@@ -36,6 +36,9 @@ impl SolveOverrides {
             file.transcription.intervals = n;
             // a grid of the file's intervals does not fit: the given N is uniform
             file.transcription.grid.clear();
+            for phase in file.phases.iter_mut().filter(|p| p.intervals.is_none()) {
+                phase.grid.clear();
+            }
         }
         if let Some(t) = self.refine {
             let intervals = file.transcription.intervals;

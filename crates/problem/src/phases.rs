@@ -224,6 +224,7 @@ pub(crate) fn compile_phases(
         phases.push(Phase {
             name: spec.name.clone(),
             intervals: spec.intervals.unwrap_or(file.transcription.intervals),
+            grid: spec.grid.clone(),
             duration: durations[j],
             start_state,
             end_state,
@@ -302,23 +303,23 @@ fn check_phase_list(file: &ProblemFile) -> Result<(), InputError> {
                 "must be at least 1",
             ));
         }
-    }
-    if file.transcription.refinement.is_some() {
-        return Err(InputError::new(
-            "transcription.refinement",
-            "mesh refinement is not supported with phases yet; raise the phases' intervals instead",
-        ));
+        let intervals = p.intervals.unwrap_or(file.transcription.intervals);
+        let intervals_field = if p.intervals.is_some() {
+            format!("phases[{j}].intervals")
+        } else {
+            format!("transcription.intervals (phases[{j}] gives no intervals)")
+        };
+        crate::convert::check_grid(
+            &format!("phases[{j}].grid"),
+            &p.grid,
+            intervals,
+            &intervals_field,
+        )?;
     }
     if !file.transcription.grid.is_empty() {
         return Err(InputError::new(
             "transcription.grid",
-            "is not supported with phases; give each phase its intervals instead",
-        ));
-    }
-    if file.transcription.path_at_substeps {
-        return Err(InputError::new(
-            "transcription.path_at_substeps",
-            "is not supported with phases yet; raise the phases' intervals instead",
+            "is not used with phases; give each phase its intervals and its grid (phases[j].grid)",
         ));
     }
     Ok(())

@@ -313,6 +313,10 @@ pub struct PhaseRow {
     pub first_sample: usize,
     /// Index of its last sample in `dense`.
     pub last_sample: usize,
+    /// Its interval lengths as fractions of its duration (dimensionless, summing to 1); a
+    /// problem file's `phases[j].grid` accepts them as they are.
+    #[serde(default)]
+    pub grid: Vec<f64>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -470,6 +474,7 @@ impl ResultFile {
                     last_node: p.nodes.1,
                     first_sample: p.dense_samples.0,
                     last_sample: p.dense_samples.1,
+                    grid: p.grid.clone(),
                 })
                 .collect(),
         }

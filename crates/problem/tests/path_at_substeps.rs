@@ -31,6 +31,16 @@ fn file(transcription: &str) -> String {
     )
 }
 
+/// The largest x of the dense re-integration (its samples include the nodes and, with 4
+/// samples per interval, the RK4 sub-step points).
+fn largest_x(sol: &ascent_shooting::OcpSolution) -> f64 {
+    sol.dense
+        .states
+        .iter()
+        .map(|s| s[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Objective and the largest x of the dense re-integration at the nodes and sub-step points.
 fn solve_file(transcription: &str) -> (f64, f64) {
     let parsed = parse_problem_file(&file(transcription)).unwrap();
@@ -40,12 +50,7 @@ fn solve_file(transcription: &str) -> (f64, f64) {
     let sol = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
     assert_eq!(sol.status, SqpStatus::Converged, "{}", sol.message);
     assert_eq!(sol.dense.times.len(), 10 * 4 + 1);
-    let max_x = sol
-        .dense
-        .states
-        .iter()
-        .map(|s| s[0])
-        .fold(f64::NEG_INFINITY, f64::max);
+    let max_x = largest_x(&sol);
     (sol.objective, max_x)
 }
 
@@ -76,4 +81,47 @@ fn path_at_substeps_needs_rk4() {
     assert!(e.message.contains("rk4"), "{e}");
     let parsed = parse_problem_file(&file(r#"{ "path_at_substeps": "yes" }"#));
     assert!(parsed.is_err(), "a non-boolean value must be rejected");
+}
+
+/// With phases the key holds in every phase: Bryson-Denham in two phases of 5 intervals
+/// (0.5 each, joined continuously) with piecewise-constant controls is the one-phase NLP of
+/// 10 intervals with one node duplicated, and reaches its optimum with x <= 1/9 at every
+/// node and sub-step point.
+#[test]
+fn path_at_substeps_holds_in_every_phase() {
+    let transcription =
+        r#"{ "intervals": 10, "controls": "constant", "steps": 4, "path_at_substeps": true }"#;
+    let one = file(transcription);
+    let phased = one.replace("\"final_time\": 1,", "").replace(
+        "\"transcription\":",
+        r#""phases": [{"name": "first half", "duration": 0.5, "intervals": 5},
+                      {"name": "second half", "duration": 0.5, "intervals": 5}],
+  "transcription":"#,
+    );
+    assert!(phased.contains("phases") && !phased.contains("final_time"));
+    let mut results = Vec::new();
+    for text in [&one, &phased] {
+        let parsed = parse_problem_file(text).unwrap();
+        let compiled = compile_problem(&parsed, Path::new(".")).unwrap();
+        let sol = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+        assert_eq!(sol.status, SqpStatus::Converged, "{}", sol.message);
+        let max_x = largest_x(&sol);
+        assert!(max_x <= L + 1e-6, "max x {max_x}");
+        results.push(sol.objective);
+    }
+    assert!(
+        (results[0] - results[1]).abs() < 1e-7,
+        "one phase {} against two {}",
+        results[0],
+        results[1]
+    );
+    // without the key the two-phase solution overshoots between nodes
+    let parsed = parse_problem_file(
+        &phased.replace("\"path_at_substeps\": true", "\"path_at_substeps\": false"),
+    )
+    .unwrap();
+    let compiled = compile_problem(&parsed, Path::new(".")).unwrap();
+    let sol = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+    let max_x = largest_x(&sol);
+    assert!(max_x > L + 1e-6, "max x {max_x}");
 }

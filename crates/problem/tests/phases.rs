@@ -212,15 +212,33 @@ fn bad_phase_input_names_the_field_and_the_fix() {
     );
     expect(
         "\"transcription\": {\"intervals\": 6}",
-        "\"transcription\": {\"intervals\": 6, \"path_at_substeps\": true}",
-        "transcription.path_at_substeps",
-        &["not supported with phases"],
+        "\"transcription\": {\"intervals\": 6, \"grid\": [0.5, 0.5]}",
+        "transcription.grid",
+        &["not used with phases", "phases[j].grid"],
     );
     expect(
-        "\"transcription\": {\"intervals\": 6}",
-        "\"transcription\": {\"intervals\": 6, \"refinement\": {\"tolerance\": 1e-6}}",
-        "transcription.refinement",
-        &["not supported with phases"],
+        "\"intervals\": 8",
+        "\"intervals\": 2, \"grid\": [0.5, 0.25]",
+        "phases[0].grid",
+        &["sums to 0.75", "must sum to 1"],
+    );
+    expect(
+        "\"intervals\": 8",
+        "\"intervals\": 2, \"grid\": [0.5, 0.25, 0.25]",
+        "phases[0].grid",
+        &["3 interval fractions but phases[0].intervals = 2"],
+    );
+    expect(
+        "\"name\": \"brake\",",
+        "\"name\": \"brake\", \"grid\": [1],",
+        "phases[1].grid",
+        &["1 interval fractions but transcription.intervals (phases[1] gives no intervals) = 6"],
+    );
+    expect(
+        "\"intervals\": 8",
+        "\"intervals\": 2, \"grid\": [1.5, -0.5]",
+        "phases[0].grid[1]",
+        &["must be > 0"],
     );
     // without phases the final time is required
     let one = r#"{"model": {"states": [{"name": "x", "unit": "m"}], "dynamics": {"x": "1"}},
@@ -307,4 +325,45 @@ fn the_objective_and_boundary_constraints_see_every_phase_s_end_states_and_times
         assert_eq!(e.path, "objective.maximize", "{e}");
         assert!(e.message.contains(index), "{e}");
     }
+}
+
+#[test]
+fn a_general_linkage_is_a_free_link_with_a_boundary_constraint_in_phase_values() {
+    // the two-phase file with a = 1 (u = 1, then u = -1), but the speed lost at the link
+    // grows with the first phase's duration D: v(t_1+) = v(t_1-) - D / 4, written as a
+    // linkage on phase values (the link leaves v free; a boundary constraint in
+    // initial(v, 1), final(v, 0) and tf(0) joins it). Then v(t_1-) = D, v(t_1+) = 3 D / 4,
+    // the braking lasts 3 D / 4 and x(tf) = D^2 / 2 + (3 D / 4)^2 / 2 = 25 D^2 / 32 = 1:
+    // D = 4 sqrt(2) / 5 and tf = 7 D / 4 = 7 sqrt(2) / 5
+    let text = TWO_PHASE
+        .replace(
+            "\"link\": {\"jump\": {\"v\": \"-loss\"}}",
+            "\"link\": {\"free\": [\"v\"]}",
+        )
+        .replace(
+            "\"objective\": {\"minimize\": \"tf\"},",
+            "\"objective\": {\"minimize\": \"tf\"},
+  \"boundary_constraints\": [{\"name\": \"speed loss\", \"expr\": \"initial(v, 1) - final(v, 0) + tf(0) / 4\", \"lower\": 0, \"upper\": 0, \"unit\": \"m/s\"}],",
+        );
+    assert!(text.contains("speed loss") && text.contains("\"free\": [\"v\"]"));
+    let compiled = compile(&text).unwrap();
+    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+    assert_eq!(
+        solution.status,
+        SqpStatus::Converged,
+        "{}",
+        solution.message
+    );
+    let d = 4.0 * 2f64.sqrt() / 5.0;
+    assert!(
+        (solution.final_time - 7.0 * d / 4.0).abs() < 1e-8,
+        "tf {} against {}",
+        solution.final_time,
+        7.0 * d / 4.0
+    );
+    assert!((solution.phases[0].times.1 - d).abs() < 1e-8);
+    let (end, start) = (solution.phases[0].nodes.1, solution.phases[1].nodes.0);
+    let (before, after) = (solution.states[end][1], solution.states[start][1]);
+    assert!((before - d).abs() < 1e-8, "{before}");
+    assert!((after - 0.75 * d).abs() < 1e-8, "{after}");
 }

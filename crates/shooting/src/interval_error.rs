@@ -17,8 +17,9 @@
 //! - `path`: the largest violation of the path constraints and the state bounds at the
 //!   samples between the nodes of the accurate re-integration.
 //!
-//! With phases, the `control` measure is not estimated (0: the reconstruction would mix
-//! the neighbouring phases' controls) and a link between phases has no error.
+//! With phases, the reconstruction uses the neighbours in the interval's own phase only (a
+//! phase boundary is a switch the grid already resolves), and a link between phases has no
+//! error.
 
 use ascent_ode::{sample_trajectory, AdaptiveOptions, Method};
 
@@ -80,23 +81,31 @@ fn quadratic(ts: [f64; 3], ys: [f64; 3], t: f64) -> f64 {
 }
 
 impl<M: OcpModel> Transcription<'_, M> {
-    fn clamp_control(&self, i: usize, v: f64) -> f64 {
-        v.clamp(self.bounds.control.lower[i], self.bounds.control.upper[i])
+    /// The shooting intervals of interval k's phase (all intervals for one phase).
+    fn phase_intervals(&self, k: usize) -> std::ops::Range<usize> {
+        let l = &self.layout;
+        match l.phase_nodes.get(l.node_phase[k]) {
+            Some(&(first, last)) => first..last,
+            None => 0..l.intervals,
+        }
     }
 
     /// Value at normalized time `tau` of the piecewise-linear interpolant of the
-    /// piecewise-constant controls through the interval midpoints (extrapolated linearly
-    /// beyond the first and last midpoints, clipped into the control bounds).
-    fn midpoint_interpolant(&self, nodes: &NodeValues, tau: f64) -> Vec<f64> {
-        let n = self.layout.intervals;
+    /// piecewise-constant controls of interval k's phase through the interval midpoints
+    /// (extrapolated linearly beyond the first and last midpoints, clipped into the control
+    /// bounds).
+    fn midpoint_interpolant(&self, nodes: &NodeValues, k: usize, tau: f64) -> Vec<f64> {
+        let range = self.phase_intervals(k);
+        let bounds = self.node_control_bounds(k);
+        let clamp = |i: usize, v: f64| v.clamp(bounds.lower[i], bounds.upper[i]);
         let nu = self.layout.nu;
-        if n == 1 {
-            return nodes.controls[0].clone();
+        if range.len() == 1 {
+            return nodes.controls[range.start].clone();
         }
         let mid = |k: usize| 0.5 * (self.tau[k] + self.tau[k + 1]);
         // the pair of midpoints that brackets tau (or the nearest pair)
-        let mut a = 0;
-        while a + 2 < n && mid(a + 1) < tau {
+        let mut a = range.start;
+        while a + 2 < range.end && mid(a + 1) < tau {
             a += 1;
         }
         let (ta, tb) = (mid(a), mid(a + 1));
@@ -104,22 +113,24 @@ impl<M: OcpModel> Transcription<'_, M> {
         (0..nu)
             .map(|i| {
                 let (ya, yb) = (nodes.controls[a][i], nodes.controls[a + 1][i]);
-                self.clamp_control(i, ya + (yb - ya) * w)
+                clamp(i, ya + (yb - ya) * w)
             })
             .collect()
     }
 
-    /// Midpoint value of interval k of the quadratic through three neighbouring nodes of a
-    /// piecewise-linear control (the mean of both choices where both exist), clipped.
+    /// Midpoint value of interval k of the quadratic through three neighbouring nodes (of
+    /// its phase) of a piecewise-linear control (the mean of both choices where both exist),
+    /// clipped.
     fn quadratic_midpoint(&self, nodes: &NodeValues, k: usize) -> Vec<f64> {
-        let n = self.layout.intervals;
+        let range = self.phase_intervals(k);
+        let bounds = self.node_control_bounds(k);
         let nu = self.layout.nu;
         let tm = 0.5 * (self.tau[k] + self.tau[k + 1]);
         let mut starts = Vec::new();
-        if k >= 1 {
+        if k > range.start {
             starts.push(k - 1);
         }
-        if k + 2 <= n {
+        if k + 2 <= range.end {
             starts.push(k);
         }
         (0..nu)
@@ -139,7 +150,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                         quadratic(ts, ys, tm)
                     })
                     .sum();
-                self.clamp_control(i, sum / starts.len() as f64)
+                (sum / starts.len() as f64).clamp(bounds.lower[i], bounds.upper[i])
             })
             .collect()
     }
@@ -153,7 +164,14 @@ impl<M: OcpModel> Transcription<'_, M> {
         sigmas: &[f64],
     ) -> Option<Vec<Vec<f64>>> {
         let (x0, _) = self.interval_point(nodes, k);
-        let tf = nodes.final_times[k];
+        let phased = self.layout.phases > 0;
+        // the ODE parameters' times: the final time, or the phase's start and end times
+        let times: Vec<f64> = if phased {
+            let (t0, t1) = self.phase_span_values(nodes, k);
+            vec![t0, t1]
+        } else {
+            vec![nodes.final_times[k]]
+        };
         let params = &nodes.parameters[k];
         let method = accurate_method();
         let (tau_k, dtau) = (self.tau[k], self.tau[k + 1] - self.tau[k]);
@@ -162,8 +180,8 @@ impl<M: OcpModel> Transcription<'_, M> {
             ControlParameterization::PiecewiseConstant => vec![(
                 0.0,
                 1.0,
-                self.midpoint_interpolant(nodes, self.tau[k]),
-                self.midpoint_interpolant(nodes, self.tau[k + 1]),
+                self.midpoint_interpolant(nodes, k, self.tau[k]),
+                self.midpoint_interpolant(nodes, k, self.tau[k + 1]),
             )],
             ControlParameterization::PiecewiseLinear => {
                 let um = self.quadratic_midpoint(nodes, k);
@@ -182,15 +200,15 @@ impl<M: OcpModel> Transcription<'_, M> {
                 tau_length: (s1 - s0) * dtau,
                 piecewise_linear: true,
                 final_time_fixed: true,
-                phase: 0,
-                phased: false,
+                phase: self.layout.node_phase[k],
+                phased,
                 link: false,
             };
-            let mut p = Vec::with_capacity(2 * ua.len() + params.len() + 1);
+            let mut p = Vec::with_capacity(2 * ua.len() + params.len() + 2);
             p.extend_from_slice(&ua);
             p.extend_from_slice(&ub);
             p.extend_from_slice(params);
-            p.push(tf);
+            p.extend_from_slice(&times);
             let mut local: Vec<f64> = sigmas
                 .iter()
                 .filter(|&&s| s > s0 && s <= s1)
@@ -235,11 +253,7 @@ impl<M: OcpModel> Transcription<'_, M> {
         let last = states.len() - 1;
         let integration = scaled_distance(&states[last], end);
         let interior: Vec<f64> = sigmas[1..].to_vec();
-        let reconstructed = if l.phases > 0 {
-            Some(states[1..].to_vec())
-        } else {
-            self.reconstructed_states(nodes, k, &interior)
-        };
+        let reconstructed = self.reconstructed_states(nodes, k, &interior);
         let control = match reconstructed {
             Some(rec) => rec
                 .iter()

@@ -82,7 +82,9 @@ impl Layout {
     /// The layout of a multi-phase problem: phase j has `phase_intervals[j]` shooting
     /// intervals and its own `N_j + 1` nodes; consecutive phases are joined by a link
     /// interval from the last node of one to the first node of the next (duplicated
-    /// boundary nodes). Every node carries the copies of all phase end times.
+    /// boundary nodes). Every node carries the copies of all phase end times. `substeps`
+    /// as in [`Self::new`] (a link's sub-step rows are free).
+    #[allow(clippy::too_many_arguments)]
     pub fn phased(
         phase_intervals: &[usize],
         nx: usize,
@@ -91,6 +93,7 @@ impl Layout {
         controls: ControlParameterization,
         npath: usize,
         nboundary: usize,
+        substeps: usize,
     ) -> Self {
         let mut node_phase = Vec::new();
         let mut link = Vec::new();
@@ -112,7 +115,7 @@ impl Layout {
             free_time: true,
             npath,
             nboundary,
-            substeps: 0,
+            substeps,
             phases: phase_intervals.len(),
             node_phase,
             link,

@@ -10,7 +10,7 @@ use ascent_sqp::SqpStatus;
 
 use crate::guess::InitialGuess;
 use crate::solution::OcpSolution;
-use crate::solve::{solve_from, transcribe, OptimalControlProblem, SolveOptions};
+use crate::solve::{solve_from, OptimalControlProblem, SolveOptions};
 
 use crate::guess::interpolate;
 use crate::interval_error::{accurate_method, IntervalError};
@@ -207,6 +207,9 @@ pub(crate) fn next_grid(
     Some((next, split, merged))
 }
 
+/// The states and the controls of a segment's new nodes (per node, physical units).
+type SegmentNodes = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+
 impl<M: OcpModel> Transcription<'_, M> {
     /// The nodes of a new grid (normalized node times `tau`, from 0 to 1) from this mesh's
     /// solution `nodes`: states re-integrated accurately from the old node before each new
@@ -215,11 +218,59 @@ impl<M: OcpModel> Transcription<'_, M> {
     /// controls interpolated, parameters and final time copied.
     pub(crate) fn resample(&self, nodes: &NodeValues, tau: &[f64]) -> Result<NodeValues, String> {
         let n_old = self.layout.intervals;
+        let (states, controls) = self.resample_segment(nodes, 0, n_old, tau)?;
+        let n_new = tau.len() - 1;
+        Ok(NodeValues {
+            states,
+            controls,
+            parameters: vec![nodes.parameters[n_old].clone(); n_new + 1],
+            final_times: vec![nodes.final_times[n_old]; n_new + 1],
+            phase_end_times: vec![Vec::new(); n_new + 1],
+        })
+    }
+
+    /// [`Self::resample`] of a multi-phase solution: phase j's nodes on its new normalized
+    /// node times `taus[j]` (0 to 1 over the phase), each phase from its own old nodes;
+    /// parameters and phase end times copied from the last node.
+    pub(crate) fn resample_phases(
+        &self,
+        nodes: &NodeValues,
+        taus: &[Vec<f64>],
+    ) -> Result<NodeValues, String> {
+        let l = &self.layout;
+        let n_old = l.intervals;
+        let mut states = Vec::new();
+        let mut controls = Vec::new();
+        for (&(first, last), tau) in l.phase_nodes.iter().zip(taus) {
+            let (s, c) = self.resample_segment(nodes, first, last, tau)?;
+            states.extend(s);
+            controls.extend(c);
+        }
+        let count = states.len();
+        Ok(NodeValues {
+            states,
+            controls,
+            parameters: vec![nodes.parameters[n_old].clone(); count],
+            final_times: vec![nodes.final_times[n_old]; count],
+            phase_end_times: vec![nodes.phase_end_times[n_old].clone(); count],
+        })
+    }
+
+    /// States and controls (per node) at the new normalized node times `tau` (0 to 1) of the segment of
+    /// old nodes `first..=last` (one phase, or all nodes of a one-phase problem).
+    fn resample_segment(
+        &self,
+        nodes: &NodeValues,
+        first: usize,
+        last: usize,
+        tau: &[f64],
+    ) -> Result<SegmentNodes, String> {
+        let n_old = last - first;
         let nx = self.layout.nx;
         let nu = self.layout.nu;
-        let old = &self.tau;
+        let old = &self.tau[first..=last];
         let n_new = tau.len() - 1;
-        // the old interval holding each new node
+        // the old interval (local index) holding each new node
         let holder = |t: f64| -> usize { old.partition_point(|&o| o <= t).clamp(1, n_old) - 1 };
         let mut states = vec![Vec::new(); n_new + 1];
         let method = accurate_method();
@@ -239,13 +290,13 @@ impl<M: OcpModel> Transcription<'_, M> {
                 .collect();
             if sigmas.iter().all(|&s| s == 0.0) {
                 for &m in &members {
-                    states[m] = nodes.states[k].clone();
+                    states[m] = nodes.states[first + k].clone();
                 }
                 continue;
             }
-            let (x0, p) = self.interval_point(nodes, k);
+            let (x0, p) = self.interval_point(nodes, first + k);
             let traj = sample_trajectory(
-                &self.interval_system(k),
+                &self.interval_system(first + k),
                 &method,
                 0.0,
                 1.0,
@@ -253,16 +304,21 @@ impl<M: OcpModel> Transcription<'_, M> {
                 &p,
                 &sigmas,
             )
-            .map_err(|e| format!("re-integrating interval {k} for the next mesh: {e}"))?;
+            .map_err(|e| {
+                format!(
+                    "re-integrating interval {} for the next mesh: {e}",
+                    first + k
+                )
+            })?;
             for (&m, (s, x)) in members.iter().zip(sigmas.iter().zip(&traj.states)) {
                 states[m] = if *s == 0.0 {
-                    nodes.states[k].clone()
+                    nodes.states[first + k].clone()
                 } else {
                     x[..nx].to_vec()
                 };
             }
         }
-        states[n_new] = nodes.states[n_old].clone();
+        states[n_new] = nodes.states[last].clone();
         let controls: Vec<Vec<f64>> = match self.options.controls {
             ControlParameterization::PiecewiseConstant => {
                 let mut c: Vec<Vec<f64>> = (0..n_new)
@@ -272,7 +328,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                         for k in 0..n_old {
                             let overlap = (b.min(old[k + 1]) - a.max(old[k])).max(0.0);
                             if overlap > 0.0 {
-                                for (ui, qi) in u.iter_mut().zip(&nodes.controls[k]) {
+                                for (ui, qi) in u.iter_mut().zip(&nodes.controls[first + k]) {
                                     *ui += qi * overlap / (b - a);
                                 }
                             }
@@ -288,28 +344,24 @@ impl<M: OcpModel> Transcription<'_, M> {
                 .map(|&t| {
                     let k = holder(t);
                     let w = ((t - old[k]) / (old[k + 1] - old[k])).clamp(0.0, 1.0);
-                    nodes.controls[k]
+                    nodes.controls[first + k]
                         .iter()
-                        .zip(&nodes.controls[k + 1])
+                        .zip(&nodes.controls[first + k + 1])
                         .map(|(a, b)| a + (b - a) * w)
                         .collect()
                 })
                 .collect(),
         };
-        Ok(NodeValues {
-            states,
-            controls,
-            parameters: vec![nodes.parameters[n_old].clone(); n_new + 1],
-            final_times: vec![nodes.final_times[n_old]; n_new + 1],
-            phase_end_times: vec![Vec::new(); n_new + 1],
-        })
+        Ok((states, controls))
     }
 }
 
-/// The multipliers of a solution as functions of normalized time, free of the grid: the
-/// continuity and chain multipliers (costate-like, physical units) at the interval ends,
-/// the path and interior state-bound and control-bound multipliers as densities (over the
-/// normalized length each row stands for), the endpoint ones as they are.
+/// The multipliers of a solution as functions of the mesh coordinate (normalized time;
+/// with phases, `2 j + tau` in phase j, so that the phases follow each other with a gap),
+/// free of the grid: the continuity and chain multipliers (costate-like, physical units) at
+/// the interval ends, the path and interior state-bound and control-bound multipliers as
+/// densities (over the normalized length each row stands for), those at the phases' first
+/// and last nodes and the endpoint and duration ones as they are.
 pub(crate) struct MultiplierProfile {
     end_tau: Vec<f64>,
     continuity: Vec<Vec<f64>>,
@@ -317,8 +369,10 @@ pub(crate) struct MultiplierProfile {
     path_tau: Vec<f64>,
     path: Vec<Vec<f64>>,
     boundary: Vec<f64>,
-    node_tau: Vec<f64>,
-    state: Vec<Vec<f64>>,
+    duration: Vec<f64>,
+    interior_tau: Vec<f64>,
+    interior_state: Vec<Vec<f64>>,
+    end_state: Vec<Vec<f64>>,
     control_tau: Vec<f64>,
     control: Vec<Vec<f64>>,
     chained: Vec<f64>,
@@ -333,11 +387,38 @@ fn profile_at(taus: &[f64], values: &[Vec<f64>], t: f64) -> Vec<f64> {
 }
 
 impl<M: OcpModel> Transcription<'_, M> {
+    /// The mesh coordinate of every node: tau_k, plus 2 j in phase j.
+    fn mesh_coordinate(&self) -> Vec<f64> {
+        let l = &self.layout;
+        self.tau
+            .iter()
+            .zip(&l.node_phase)
+            .map(|(&t, &j)| if j == 0 { t } else { t + 2.0 * j as f64 })
+            .collect()
+    }
+
+    /// The phases' first and last nodes in order (for one phase: 0 and N).
+    fn phase_end_nodes(&self) -> Vec<usize> {
+        let l = &self.layout;
+        if l.phase_nodes.is_empty() {
+            return vec![0, l.intervals];
+        }
+        l.phase_nodes.iter().flat_map(|&(a, b)| [a, b]).collect()
+    }
+
     /// Normalized length node k's point rows stand for: `own` (the interval after it, for
-    /// piecewise-constant controls and their path rows) or the half-intervals around it.
+    /// piecewise-constant controls and their path rows) or the half-intervals around it (a
+    /// link between phases has no length).
     fn node_weight(&self, k: usize, own: bool) -> f64 {
-        let n = self.layout.intervals;
-        let h = |j: usize| self.tau[j + 1] - self.tau[j];
+        let l = &self.layout;
+        let n = l.intervals;
+        let h = |j: usize| {
+            if l.link[j] {
+                0.0
+            } else {
+                self.tau[j + 1] - self.tau[j]
+            }
+        };
         if own {
             return h(k.min(n - 1));
         }
@@ -358,7 +439,9 @@ impl<M: OcpModel> Transcription<'_, M> {
         let row = |r: usize| constraints[r] / self.constraint_scale[r];
         let var = |v: usize| bounds[v] / self.variable_scale[v];
         let constant = l.controls == ControlParameterization::PiecewiseConstant;
-        let path_nodes = l.path_nodes().len();
+        let coordinate = self.mesh_coordinate();
+        let ends = self.phase_end_nodes();
+        let interior: Vec<usize> = (0..=n).filter(|k| !ends.contains(k)).collect();
         let mut chained = vec![0.0; l.chained_len()];
         for k in 0..=n {
             for (c, v) in chained.iter_mut().zip(l.chained(k)) {
@@ -367,31 +450,36 @@ impl<M: OcpModel> Transcription<'_, M> {
         }
         let control_nodes: Vec<usize> = (0..=n).filter(|&k| l.has_control(k)).collect();
         MultiplierProfile {
-            end_tau: self.tau[1..].to_vec(),
+            end_tau: coordinate[1..].to_vec(),
             continuity: (0..n)
                 .map(|k| l.continuity_rows(k).map(row).collect())
                 .collect(),
             chain: (0..n).map(|k| l.chain_rows(k).map(row).collect()).collect(),
-            path_tau: self.tau[..path_nodes].to_vec(),
-            path: (0..path_nodes)
-                .map(|k| {
+            path_tau: l.path_nodes().iter().map(|&k| coordinate[k]).collect(),
+            path: l
+                .path_nodes()
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| {
                     let w = self.node_weight(k, constant);
-                    l.path_rows(k).map(|r| row(r) / w).collect()
+                    l.path_rows(i).map(|r| row(r) / w).collect()
                 })
                 .collect(),
             boundary: l.boundary_rows().map(row).collect(),
-            node_tau: self.tau.clone(),
-            state: (0..=n)
-                .map(|k| {
-                    let w = if k == 0 || k == n {
-                        1.0
-                    } else {
-                        self.node_weight(k, false)
-                    };
+            duration: l.duration_rows().map(row).collect(),
+            interior_tau: interior.iter().map(|&k| coordinate[k]).collect(),
+            interior_state: interior
+                .iter()
+                .map(|&k| {
+                    let w = self.node_weight(k, false);
                     l.state(k).map(|v| var(v) / w).collect()
                 })
                 .collect(),
-            control_tau: control_nodes.iter().map(|&k| self.tau[k]).collect(),
+            end_state: ends
+                .iter()
+                .map(|&k| l.state(k).map(var).collect())
+                .collect(),
+            control_tau: control_nodes.iter().map(|&k| coordinate[k]).collect(),
             control: control_nodes
                 .iter()
                 .map(|&k| {
@@ -404,15 +492,17 @@ impl<M: OcpModel> Transcription<'_, M> {
     }
 
     /// Scaled NLP multipliers (constraint rows, variable bounds) on this grid from a profile
-    /// of another grid's solution (the sub-step path rows start at zero).
+    /// of another grid's solution of the same problem (the same phases; the sub-step path
+    /// rows start at zero).
     pub(crate) fn multipliers_from_profile(&self, p: &MultiplierProfile) -> (Vec<f64>, Vec<f64>) {
         let l = &self.layout;
         let n = l.intervals;
         let mut c = vec![0.0; l.constraints()];
         let mut b = vec![0.0; l.variables()];
         let constant = l.controls == ControlParameterization::PiecewiseConstant;
+        let coordinate = self.mesh_coordinate();
         for k in 0..n {
-            let t = self.tau[k + 1];
+            let t = coordinate[k + 1];
             for (r, v) in l
                 .continuity_rows(k)
                 .zip(profile_at(&p.end_tau, &p.continuity, t))
@@ -423,11 +513,11 @@ impl<M: OcpModel> Transcription<'_, M> {
                 c[r] = v * self.constraint_scale[r];
             }
         }
-        for k in 0..l.path_nodes().len() {
+        for (i, &k) in l.path_nodes().iter().enumerate() {
             let w = self.node_weight(k, constant);
             for (r, v) in l
-                .path_rows(k)
-                .zip(profile_at(&p.path_tau, &p.path, self.tau[k]))
+                .path_rows(i)
+                .zip(profile_at(&p.path_tau, &p.path, coordinate[k]))
             {
                 c[r] = v * w * self.constraint_scale[r];
             }
@@ -435,30 +525,28 @@ impl<M: OcpModel> Transcription<'_, M> {
         for (r, v) in l.boundary_rows().zip(&p.boundary) {
             c[r] = v * self.constraint_scale[r];
         }
-        for k in 0..=n {
-            let values = if k == 0 {
-                p.state[0].clone()
-            } else if k == n {
-                p.state[p.state.len() - 1].clone()
-            } else {
-                let w = self.node_weight(k, false);
-                // the interior density, without the endpoint values
-                let inner = &p.state[1..p.state.len().saturating_sub(1)];
-                let taus = &p.node_tau[1..p.node_tau.len().saturating_sub(1)];
-                profile_at(taus, inner, self.tau[k])
-                    .into_iter()
-                    .map(|v| v * w)
-                    .collect()
+        for (r, v) in l.duration_rows().zip(&p.duration) {
+            c[r] = v * self.constraint_scale[r];
+        }
+        let ends = self.phase_end_nodes();
+        for (k, &at) in coordinate.iter().enumerate() {
+            let values = match ends.iter().position(|&e| e == k) {
+                Some(i) => p.end_state[i].clone(),
+                None => {
+                    // the interior density, without the phases' end values
+                    let w = self.node_weight(k, false);
+                    profile_at(&p.interior_tau, &p.interior_state, at)
+                        .into_iter()
+                        .map(|v| v * w)
+                        .collect()
+                }
             };
             for (v, x) in l.state(k).zip(values) {
                 b[v] = x * self.variable_scale[v];
             }
             if l.has_control(k) {
                 let w = self.node_weight(k, constant);
-                for (v, x) in l
-                    .control(k)
-                    .zip(profile_at(&p.control_tau, &p.control, self.tau[k]))
-                {
+                for (v, x) in l.control(k).zip(profile_at(&p.control_tau, &p.control, at)) {
                     b[v] = x * w * self.variable_scale[v];
                 }
             }
@@ -482,10 +570,18 @@ pub(crate) fn solve_refined<M: OcpModel>(
 ) -> Result<OcpSolution, ProblemError> {
     refinement.validate()?;
     let mut transcription_options = options.transcription.clone();
+    let mut phases = problem.phases.clone();
     let mut meshes: Vec<MeshRecord> = Vec::new();
     let mut start: Option<(NodeValues, MultiplierProfile)> = None;
     loop {
-        let mut transcription = transcribe(problem, &transcription_options)?;
+        let mut transcription = Transcription::with_phases(
+            &problem.model,
+            problem.bounds.clone(),
+            problem.final_time,
+            problem.scaling.clone(),
+            transcription_options.clone(),
+            phases.clone(),
+        )?;
         let (nodes, multipliers) = match start.take() {
             Some((nodes, profile)) => (
                 nodes,
@@ -507,8 +603,10 @@ pub(crate) fn solve_refined<M: OcpModel>(
         )?;
         let e = &solution.interval_errors;
         let largest = |f: fn(&IntervalError) -> f64| e.iter().map(f).fold(0.0, f64::max);
+        // the shooting intervals (a link between phases is not one)
+        let shooting_intervals = e.len() - phases.len().saturating_sub(1);
         let mut record = MeshRecord {
-            intervals: e.len(),
+            intervals: shooting_intervals,
             status: solution.status,
             objective: solution.objective,
             iterations: solution.iterations,
@@ -526,12 +624,17 @@ pub(crate) fn solve_refined<M: OcpModel>(
         );
         let met = solved && record.max_error <= refinement.tolerance;
         let next = if solved && !met && meshes.len() + 1 < refinement.max_meshes {
-            next_grid(
-                &solution.grid,
-                e,
-                transcription_options.controls,
-                refinement,
-            )
+            if phases.is_empty() {
+                next_grid(
+                    &solution.grid,
+                    e,
+                    transcription_options.controls,
+                    refinement,
+                )
+                .map(|(grid, split, merged)| (vec![grid], split, merged))
+            } else {
+                next_phase_grids(&solution, transcription_options.controls, refinement)
+            }
         } else {
             None
         };
@@ -563,7 +666,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
         } else {
             None
         };
-        if let Some((grid, split, merged)) = &next {
+        if let Some((grids, split, merged)) = &next {
             record.split = *split;
             record.merged = *merged;
             if options.sqp.verbosity >= 1 {
@@ -581,7 +684,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
                         refinement.tolerance,
                         split,
                         merged,
-                        grid.len()
+                        grids.iter().map(Vec::len).sum::<usize>()
                     );
                 }
             }
@@ -617,27 +720,68 @@ pub(crate) fn solve_refined<M: OcpModel>(
             });
             return Ok(solution);
         }
-        let (grid, _, _) = next.expect("a next mesh when the refinement goes on");
+        let (mut grids, _, _) = next.expect("a next mesh when the refinement goes on");
         let nodes = transcription.unpack(&solution.sqp.x);
-        let tau = {
-            let mut t = transcription_options.clone();
-            t.intervals = grid.len();
-            t.grid = grid.clone();
-            t.node_fractions()
-        };
+        let taus: Vec<Vec<f64>> = grids
+            .iter()
+            .map(|g| crate::problem::node_fractions(g.len(), g))
+            .collect();
         let profile = transcription.multiplier_profile(
             &solution.sqp.constraint_multipliers,
             &solution.sqp.bound_multipliers,
         );
+        let resampled = if phases.is_empty() {
+            transcription.resample(&nodes, &taus[0])
+        } else {
+            transcription.resample_phases(&nodes, &taus)
+        };
         start = Some((
-            transcription
-                .resample(&nodes, &tau)
-                .map_err(|m| ProblemError::new("transcription.refinement", m))?,
+            resampled.map_err(|m| ProblemError::new("transcription.refinement", m))?,
             profile,
         ));
-        transcription_options.intervals = grid.len();
-        transcription_options.grid = grid;
+        if phases.is_empty() {
+            let grid = grids.pop().expect("one grid for one phase");
+            transcription_options.intervals = grid.len();
+            transcription_options.grid = grid;
+        } else {
+            for (phase, grid) in phases.iter_mut().zip(grids) {
+                phase.intervals = grid.len();
+                phase.grid = grid;
+            }
+        }
     }
+}
+
+/// The next grid of every phase of a multi-phase solution ([`next_grid`] phase by phase,
+/// each with the interval budget the other phases leave), with the intervals split and the
+/// pairs merged over all phases; `None` when no phase changes.
+fn next_phase_grids(
+    solution: &OcpSolution,
+    controls: ControlParameterization,
+    refinement: &MeshRefinement,
+) -> Option<(Vec<Vec<f64>>, usize, usize)> {
+    let mut grids: Vec<Vec<f64>> = solution.phases.iter().map(|p| p.grid.clone()).collect();
+    let (mut split, mut merged, mut changed) = (0, 0, false);
+    for (j, span) in solution.phases.iter().enumerate() {
+        let others: usize = grids
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != j)
+            .map(|(_, g)| g.len())
+            .sum();
+        let budget = MeshRefinement {
+            max_intervals: refinement.max_intervals.saturating_sub(others),
+            ..refinement.clone()
+        };
+        let errors = &solution.interval_errors[span.nodes.0..span.nodes.1];
+        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls, &budget) {
+            grids[j] = grid;
+            split += s;
+            merged += m;
+            changed = true;
+        }
+    }
+    changed.then_some((grids, split, merged))
 }
 
 #[cfg(test)]

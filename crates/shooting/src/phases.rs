@@ -1,12 +1,10 @@
 //! Checks of a multi-phase problem's phases ([`Phase`]) against the model's dimensions and
 //! the transcription options.
 
-use ascent_ode::Method;
-
 use crate::problem::{FinalTime, Phase, ProblemError, TranscriptionOptions};
 
-/// Checks every phase's intervals, duration and bounds, and the transcription options that
-/// phases do not support yet (a given grid, path constraints at sub-steps).
+/// Checks every phase's intervals, grid, duration and bounds, and the transcription option
+/// that phases do not use (`transcription.grid`).
 pub(crate) fn validate(
     phases: &[Phase],
     final_time: &FinalTime,
@@ -28,13 +26,7 @@ pub(crate) fn validate(
     if !options.grid.is_empty() {
         return Err(ProblemError::new(
             "transcription.grid",
-            "is not supported with phases; give each phase its intervals instead",
-        ));
-    }
-    if options.path_at_substeps && matches!(options.integrator, Method::Rk4 { .. }) && npath > 0 {
-        return Err(ProblemError::new(
-            "transcription.path_at_substeps",
-            "is not supported with phases yet; raise the phases' intervals instead",
+            "is not used with phases; give each phase its intervals and grid (phases[j].grid)",
         ));
     }
     for (j, phase) in phases.iter().enumerate() {
@@ -42,6 +34,12 @@ pub(crate) fn validate(
         if phase.intervals == 0 {
             return Err(ProblemError::new(field("intervals"), "must be at least 1"));
         }
+        crate::problem::validate_grid(
+            &field("grid"),
+            &phase.grid,
+            phase.intervals,
+            &field("intervals"),
+        )?;
         match phase.duration {
             FinalTime::Fixed(d) => {
                 if !(d.is_finite() && d > 0.0) {

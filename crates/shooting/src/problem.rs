@@ -154,8 +154,12 @@ pub struct OcpBounds {
 pub struct Phase {
     /// Name (messages and results).
     pub name: String,
-    /// Number of shooting intervals of the phase (uniform in the phase's time).
+    /// Number of shooting intervals of the phase.
     pub intervals: usize,
+    /// Interval lengths as fractions of the phase's duration (`intervals` positive values
+    /// summing to 1; empty for the uniform grid), as [`TranscriptionOptions::grid`] is for
+    /// one phase.
+    pub grid: Vec<f64>,
     /// The phase's duration (time units): fixed, or free with bounds and a guess.
     pub duration: FinalTime,
     /// Bounds on the state at the phase's first node (intersected with `state`).
@@ -284,7 +288,14 @@ impl TranscriptionOptions {
         }
         let list: Vec<String> = phases
             .iter()
-            .map(|p| format!("{}: {} intervals", p.name, p.intervals))
+            .map(|p| {
+                let grid = if p.grid.is_empty() {
+                    ""
+                } else {
+                    " (non-uniform)"
+                };
+                format!("{}: {} intervals{grid}", p.name, p.intervals)
+            })
             .collect();
         let rest = text.split_once(", ").map_or("", |(_, rest)| rest);
         format!("{} phases ({}), {rest}", phases.len(), list.join(", "))
@@ -292,20 +303,62 @@ impl TranscriptionOptions {
 
     /// Normalized node times `tau_0 = 0 < tau_1 < ... < tau_N = 1` of the grid.
     pub fn node_fractions(&self) -> Vec<f64> {
-        let n = self.intervals;
-        if self.grid.is_empty() {
-            return (0..=n).map(|k| k as f64 / n as f64).collect();
-        }
-        let mut tau = Vec::with_capacity(n + 1);
-        let mut sum = 0.0;
-        tau.push(0.0);
-        for h in &self.grid[..n - 1] {
-            sum += h;
-            tau.push(sum);
-        }
-        tau.push(1.0);
-        tau
+        node_fractions(self.intervals, &self.grid)
     }
+}
+
+/// Normalized node times `tau_0 = 0 < ... < tau_n = 1` of `n` intervals with the lengths
+/// `grid` (fractions summing to 1; empty: uniform).
+pub(crate) fn node_fractions(n: usize, grid: &[f64]) -> Vec<f64> {
+    if grid.is_empty() {
+        return (0..=n).map(|k| k as f64 / n as f64).collect();
+    }
+    let mut tau = Vec::with_capacity(n + 1);
+    let mut sum = 0.0;
+    tau.push(0.0);
+    for h in &grid[..n - 1] {
+        sum += h;
+        tau.push(sum);
+    }
+    tau.push(1.0);
+    tau
+}
+
+/// Checks a grid of interval fractions (`field`, e.g. `transcription.grid`) for `n`
+/// intervals: empty, or n finite positive values summing to 1 (to 1e-9).
+pub(crate) fn validate_grid(
+    field: &str,
+    grid: &[f64],
+    n: usize,
+    intervals_field: &str,
+) -> Result<(), ProblemError> {
+    if grid.is_empty() {
+        return Ok(());
+    }
+    if grid.len() != n {
+        return Err(ProblemError::new(
+            field,
+            format!(
+                "has {} interval lengths but {intervals_field} = {n}; give one fraction per \
+                 interval or leave the grid empty for a uniform one",
+                grid.len()
+            ),
+        ));
+    }
+    if let Some(i) = grid.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(ProblemError::new(
+            format!("{field}[{i}]"),
+            format!("= {}; interval fractions must be finite and > 0", grid[i]),
+        ));
+    }
+    let sum: f64 = grid.iter().sum();
+    if (sum - 1.0).abs() > 1e-9 {
+        return Err(ProblemError::new(
+            field,
+            format!("sums to {sum}; the interval fractions must sum to 1"),
+        ));
+    }
+    Ok(())
 }
 
 impl Default for TranscriptionOptions {
@@ -438,38 +491,13 @@ pub(crate) fn validate(
             "must be at least 1",
         ));
     }
-    if !options.grid.is_empty() && !phased {
-        let n = options.intervals;
-        if options.grid.len() != n {
-            return Err(ProblemError::new(
-                "transcription.grid",
-                format!(
-                    "has {} interval lengths but transcription.intervals = {n}; give one \
-                     fraction per interval or leave the grid empty for a uniform one",
-                    options.grid.len()
-                ),
-            ));
-        }
-        if let Some(i) = options
-            .grid
-            .iter()
-            .position(|h| !(h.is_finite() && *h > 0.0))
-        {
-            return Err(ProblemError::new(
-                format!("transcription.grid[{i}]"),
-                format!(
-                    "= {}; interval fractions must be finite and > 0",
-                    options.grid[i]
-                ),
-            ));
-        }
-        let sum: f64 = options.grid.iter().sum();
-        if (sum - 1.0).abs() > 1e-9 {
-            return Err(ProblemError::new(
-                "transcription.grid",
-                format!("sums to {sum}; the interval fractions must sum to 1"),
-            ));
-        }
+    if !phased {
+        validate_grid(
+            "transcription.grid",
+            &options.grid,
+            options.intervals,
+            "transcription.intervals",
+        )?;
     }
     if options.path_at_substeps && !matches!(options.integrator, Method::Rk4 { .. }) {
         return Err(ProblemError::new(

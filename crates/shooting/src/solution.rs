@@ -92,6 +92,9 @@ pub struct PhaseSpan {
     pub times: (f64, f64),
     /// Its first and last dense sample (indices into `dense`).
     pub dense_samples: (usize, usize),
+    /// Its interval lengths as fractions of its duration (its intervals' values, summing to
+    /// 1; [`Phase::grid`](crate::Phase) accepts them as they are).
+    pub grid: Vec<f64>,
 }
 
 impl<M: OcpModel> Transcription<'_, M> {
@@ -309,6 +312,10 @@ impl<M: OcpModel> Transcription<'_, M> {
                 nodes: (first, last),
                 times,
                 dense_samples: (first_sample, last_sample),
+                grid: self.tau[first..=last]
+                    .windows(2)
+                    .map(|w| w[1] - w[0])
+                    .collect(),
             });
             first_sample = last_sample + 1;
         }

@@ -89,12 +89,6 @@ pub fn solve<M: OcpModel>(
             .map_err(|m| ProblemError::new("guess", m))?;
         return solve_from(&mut transcription, &nodes, None, options, log);
     };
-    if !problem.phases.is_empty() {
-        return Err(ProblemError::new(
-            "transcription.refinement",
-            "mesh refinement is not supported with phases yet; raise the phases' intervals instead",
-        ));
-    }
     crate::mesh_refinement::solve_refined(problem, guess, options, refinement, log)
 }
 

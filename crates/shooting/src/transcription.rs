@@ -229,8 +229,19 @@ impl<M: OcpModel> PointFunction for PathAtSubsteps<'_, M> {
         }
         let npath = model.path_dim();
         let interior = self.steps.len() - 1;
-        let tf = p[p.len() - 1];
-        let params = &p[p.len() - 1 - np..p.len() - 1];
+        if self.system.link {
+            // a link has no interior points: its rows are free and constant
+            out.iter_mut().for_each(|o| *o = D::zero());
+            return;
+        }
+        // the ODE parameters end with T, or with phases with the phase's (t_start, t_end)
+        let times = 1 + usize::from(self.system.phased);
+        let (t_start, t_end) = if self.system.phased {
+            (p[p.len() - 2], p[p.len() - 1])
+        } else {
+            (D::zero(), p[p.len() - 1])
+        };
+        let params = &p[p.len() - times - np..p.len() - times];
         let mut j = 0;
         let replay =
             self.steps
@@ -244,9 +255,22 @@ impl<M: OcpModel> PointFunction for PathAtSubsteps<'_, M> {
                         } else {
                             u[..nu].copy_from_slice(&p[..nu]);
                         }
-                        let t = tf * (self.system.tau_start + sigma * self.system.tau_length);
+                        let tau = self.system.tau_start + sigma * self.system.tau_length;
                         let block = &mut out[j * npath..(j + 1) * npath];
-                        model.path_constraints(t, &x[..nx], &u[..nu], params, block);
+                        if self.system.phased {
+                            let t = t_start + (t_end - t_start) * tau;
+                            model.phase_path_constraints(
+                                self.system.phase,
+                                t,
+                                &x[..nx],
+                                &u[..nu],
+                                params,
+                                block,
+                            );
+                        } else {
+                            let t = t_end * tau;
+                            model.path_constraints(t, &x[..nx], &u[..nu], params, block);
+                        }
                     }
                     j += 1;
                 });
@@ -320,10 +344,19 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         } else {
             crate::phases::validate(&phases, &final_time, (nx, nu, npath), &options)?;
             let counts: Vec<usize> = phases.iter().map(|p| p.intervals).collect();
-            let layout = Layout::phased(&counts, nx, nu, np, options.controls, npath, nboundary);
-            let tau = counts
+            let layout = Layout::phased(
+                &counts,
+                nx,
+                nu,
+                np,
+                options.controls,
+                npath,
+                nboundary,
+                substeps,
+            );
+            let tau = phases
                 .iter()
-                .flat_map(|&n| (0..=n).map(move |k| k as f64 / n as f64))
+                .flat_map(|p| crate::problem::node_fractions(p.intervals, &p.grid))
                 .collect();
             (layout, tau)
         };
@@ -771,10 +804,17 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 chi[r] = path.upper[c] / self.constraint_scale[r];
             }
         }
-        for r in (0..l.intervals).flat_map(|k| l.substep_rows(k)) {
-            let i = (r - l.substep_rows(0).start) % l.npath;
-            clo[r] = self.bounds.path.lower[i] / self.constraint_scale[r];
-            chi[r] = self.bounds.path.upper[i] / self.constraint_scale[r];
+        for k in 0..l.intervals {
+            let path = match self.phases.get(l.node_phase[k]) {
+                _ if l.link[k] => crate::Bounds::free(l.npath),
+                Some(phase) => self.bounds.path.intersect(&phase.path),
+                None => self.bounds.path.clone(),
+            };
+            for r in l.substep_rows(k) {
+                let i = (r - l.substep_rows(k).start) % l.npath;
+                clo[r] = path.lower[i] / self.constraint_scale[r];
+                chi[r] = path.upper[i] / self.constraint_scale[r];
+            }
         }
         for k in (0..l.intervals).filter(|&k| l.link[k]) {
             // a free link leaves the next phase's start value free

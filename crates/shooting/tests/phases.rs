@@ -114,6 +114,7 @@ fn phase(name: &str, intervals: usize, guess: f64, linked: [bool; 3]) -> Phase {
     Phase {
         name: name.into(),
         intervals,
+        grid: Vec::new(),
         duration: FinalTime::Free {
             lower: 0.1,
             upper: 5.0,
@@ -128,7 +129,10 @@ fn phase(name: &str, intervals: usize, guess: f64, linked: [bool; 3]) -> Phase {
     }
 }
 
-fn phased_transcription(controls: ControlParameterization) -> Transcription<'static, Phased> {
+fn phased_transcription(
+    controls: ControlParameterization,
+    path_at_substeps: bool,
+) -> Transcription<'static, Phased> {
     Transcription::with_phases(
         &Phased,
         OcpBounds {
@@ -156,6 +160,7 @@ fn phased_transcription(controls: ControlParameterization) -> Transcription<'sta
         },
         TranscriptionOptions {
             controls,
+            path_at_substeps,
             ..Default::default()
         },
         vec![
@@ -168,19 +173,22 @@ fn phased_transcription(controls: ControlParameterization) -> Transcription<'sta
 }
 
 /// Gradient, Jacobian and Lagrangian Hessian of the phased transcription against central
-/// differences of its own values and gradients.
-fn check_derivatives(controls: ControlParameterization) {
-    let mut t = phased_transcription(controls);
+/// differences of its own values and gradients (with `path_at_substeps`, the path rows at
+/// the 3 interior RK4 step ends of every interval too).
+fn check_derivatives(controls: ControlParameterization, path_at_substeps: bool) {
+    let mut t = phased_transcription(controls, path_at_substeps);
     let st = t.structure();
     let n = st.variables;
     let m = st.constraints();
     // 7 shooting intervals and 2 links, each 3 continuity and 2 + 3 chain rows; path rows
-    // at the nodes with controls; 1 boundary row; 3 duration rows
+    // at the nodes with controls; 3 sub-step rows per interval (links included, free);
+    // 1 boundary row; 3 duration rows
     let path_nodes = match controls {
         ControlParameterization::PiecewiseConstant => 7,
         ControlParameterization::PiecewiseLinear => 10,
     };
-    assert_eq!(m, 9 * (3 + 5) + path_nodes + 1 + 3);
+    let substep_rows = if path_at_substeps { 9 * 3 } else { 0 };
+    assert_eq!(m, 9 * (3 + 5) + path_nodes + substep_rows + 1 + 3);
     let x: Vec<f64> = (0..n)
         .map(|i| 0.3 + 0.4 * ((i as f64) * 1.7).sin())
         .collect();
@@ -207,6 +215,15 @@ fn check_derivatives(controls: ControlParameterization) {
     }
     let start_of_second = st.variable_blocks[3].end - 3;
     assert!(dense_jac[8 * 3][start_of_second] != 0.0);
+    if path_at_substeps {
+        // the sub-step rows of interval 3 (the second phase's first) hold its phase's path
+        // function at its times: they depend on the phase's start time; a link's are empty
+        let first_substep = 9 * 8 + path_nodes;
+        let row = first_substep + 3 * 3;
+        assert!(dense_jac[row][start_of_second] != 0.0);
+        let link = first_substep + 2 * 3;
+        assert!(dense_jac[link].iter().all(|&d| d == 0.0));
+    }
     // the boundary row depends on the first phase's and the second phase's end states
     let boundary = m - 3 - 1;
     for node in [2, 6] {
@@ -218,12 +235,18 @@ fn check_derivatives(controls: ControlParameterization) {
 
 #[test]
 fn phased_derivatives_match_central_differences_piecewise_constant() {
-    check_derivatives(ControlParameterization::PiecewiseConstant);
+    check_derivatives(ControlParameterization::PiecewiseConstant, false);
 }
 
 #[test]
 fn phased_derivatives_match_central_differences_piecewise_linear() {
-    check_derivatives(ControlParameterization::PiecewiseLinear);
+    check_derivatives(ControlParameterization::PiecewiseLinear, false);
+}
+
+#[test]
+fn phased_derivatives_with_path_at_substeps_match_central_differences() {
+    check_derivatives(ControlParameterization::PiecewiseConstant, true);
+    check_derivatives(ControlParameterization::PiecewiseLinear, true);
 }
 
 /// The double integrator `x' = v, v' = u` with a speed jump `v+ = v- + jump` between an
@@ -267,6 +290,7 @@ fn bang_bang(jump: f64, linked: [bool; 2], min_duration: f64, fixed: bool) -> (f
     let phase = |name: &str, intervals: usize, lower: f64, upper: f64| Phase {
         name: name.into(),
         intervals,
+        grid: Vec::new(),
         duration: FinalTime::Free {
             lower: min_duration,
             upper: 5.0,

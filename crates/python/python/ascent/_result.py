@@ -74,6 +74,8 @@ class Phase:
         nodes: the phase's own nodes (``Trajectory``; its first node and the previous
             phase's last node share a time, and a state jump shows between them).
         dense: the phase's samples of the dense re-integration (``Trajectory``).
+        grid: the phase's interval lengths as fractions of its duration (dimensionless,
+            summing to 1; a problem file's ``phases[j].grid`` accepts them).
     """
 
     def __init__(self, row: Dict[str, Any], data: Dict[str, Any], names: List[List[str]]):
@@ -83,6 +85,7 @@ class Phase:
         self.duration: float = row["duration"]
         self.nodes = Trajectory(_slice(data["nodes"], row["first_node"], row["last_node"]), *names)
         self.dense = Trajectory(_slice(data["dense"], row["first_sample"], row["last_sample"]), *names)
+        self.grid: List[float] = list(row.get("grid", []))
 
     def __repr__(self) -> str:
         return f"Phase({self.name!r}, t = {self.start_time:.6g} to {self.end_time:.6g})"

@@ -185,13 +185,27 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
     let Some(mesh) = &r.mesh else {
         return Ok(());
     };
-    let rows = &mesh.interval_errors;
+    // the shooting intervals: a link between phases (the interval from a phase's last node)
+    // is a jump at one time, not an interval of the mesh
+    let links: Vec<usize> = r
+        .phases
+        .iter()
+        .take(r.phases.len().saturating_sub(1))
+        .map(|p| p.last_node)
+        .collect();
+    let rows: Vec<&ascent_problem::IntervalErrorRow> = mesh
+        .interval_errors
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !links.contains(k))
+        .map(|(_, e)| e)
+        .collect();
     if rows.is_empty() {
         return Ok(());
     }
     // zeros and nulls sit on the floor of the logarithmic axis
     const FLOOR: f64 = 1e-16;
-    let mid = |e: &ascent_problem::IntervalErrorRow| 0.5 * (e.start_time + e.end_time);
+    let mid = |e: &&ascent_problem::IntervalErrorRow| 0.5 * (e.start_time + e.end_time);
     let floor = |v: Option<f64>| v.unwrap_or(FLOOR).max(FLOOR);
     let t0 = rows[0].start_time;
     let t1 = rows[rows.len() - 1].end_time;
@@ -243,6 +257,16 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
         })
         .x_label_formatter(&|v| tick_label(*v))
         .draw()?;
+    let boundaries = phase_boundaries(r);
+    let dashed = BLACK.mix(0.5).stroke_width(1);
+    for &t in &boundaries {
+        chart.draw_series(DashedLineSeries::new(
+            [(t, h0.max(FLOOR) * 0.8), (t, h1 * 1.25)],
+            6,
+            4,
+            dashed,
+        ))?;
+    }
     chart.draw_series(
         lengths
             .into_iter()
@@ -268,6 +292,18 @@ fn mesh(path: &Path, title: &str, r: &ResultFile) -> PlotResult {
         .y_desc("error (state scales)")
         .x_label_formatter(&|v| tick_label(*v))
         .draw()?;
+    for (b, &t) in boundaries.iter().enumerate() {
+        let line = chart.draw_series(DashedLineSeries::new(
+            [(t, e0 * 0.5), (t, e1 * 2.0)],
+            6,
+            4,
+            dashed,
+        ))?;
+        if b == 0 {
+            line.label(PHASE_LABEL)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], dashed));
+        }
+    }
     for (name, color, points) in series {
         chart
             .draw_series(

@@ -217,7 +217,12 @@ fn refinement_refines_every_phase() {
     let file = d.join("two-phase.json");
     std::fs::write(&file, two_phase_brachistochrone().to_string()).unwrap();
     let out = d.join("refined.json");
-    let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
+    let plots = d.join("plots");
+    let o = ascent_solve(
+        &file,
+        &out,
+        &["--refine", "1e-6", "--plots", plots.to_str().unwrap()],
+    );
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -257,6 +262,11 @@ fn refinement_refines_every_phase() {
         problem["phases"][j]["grid"] = phase["grid"].clone();
     }
     assert_eq!(meshes.last().unwrap()["intervals"], total);
+    // the mesh plot draws the shooting intervals (not the link) and the phase boundary
+    let svg = std::fs::read_to_string(plots.join("mesh.svg")).unwrap();
+    assert_eq!(svg.matches("<circle").count(), 4 * total + 3);
+    assert!(svg.contains(&format!("mesh of {total} intervals")));
+    assert!(svg.contains("phase boundary"));
     let given = d.join("given-grids.json");
     std::fs::write(&given, problem.to_string()).unwrap();
     let again_out = d.join("given.json");

@@ -49,8 +49,9 @@ pub struct Names {
     /// Number of phases of a multi-phase problem (0 or 1 for one phase). With K phases the
     /// endpoint tapes' slices hold the K phases' start states, their end states and the end
     /// times t_1..t_K: `initial(x)` is the first phase's start, `final(x)` and `tf` the last
-    /// phase's end, `initial(x, j)`, `final(x, j)` and `tf(j)` phase j's (0-based).
-    pub phases: usize,
+    /// phase's end, `initial(x, j)`, `final(x, j)` and `tf(j)` phase j's (0-based, or the
+    /// phase's name). The phases' names in order (empty for one phase).
+    pub phases: Vec<String>,
 }
 
 /// Names that the language reserves.
@@ -128,21 +129,40 @@ impl<'n, 't> Compiler<'n, 't> {
     }
 
     /// The phase index `j` of `tf(j)`, `initial(x, j)` or `final(x, j)`: an integer literal
-    /// in `0..K` (K = 1 without phases).
+    /// in `0..K` (K = 1 without phases) or a phase's name.
     fn phase_index(&self, e: &Expr, column: usize) -> Result<usize, CompileError> {
-        let phases = self.names.phases.max(1);
+        let phases = self.names.phases.len().max(1);
         match e {
             Expr::Number(v) if v.fract() == 0.0 && *v >= 0.0 && *v < phases as f64 => {
                 Ok(*v as usize)
             }
+            Expr::Name { name, .. } if self.names.phases.contains(name) => Ok(self
+                .names
+                .phases
+                .iter()
+                .position(|p| p == name)
+                .expect("a phase name")),
             _ => {
+                let named: Vec<&str> = self
+                    .names
+                    .phases
+                    .iter()
+                    .filter(|p| crate::expression::is_identifier(p))
+                    .map(String::as_str)
+                    .collect();
                 err(
                     column,
                     format!(
-                    "the phase index must be an integer from 0 to {} (the index j of phases[j]{})",
-                    phases - 1,
-                    if phases == 1 { "; this problem has one phase" } else { "" }
-                ),
+                        "the phase index must be an integer from 0 to {} (the index j of phases[j]){}",
+                        phases - 1,
+                        if phases == 1 {
+                            "; this problem has one phase".to_string()
+                        } else if named.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" or a phase's name ({})", named.join(", "))
+                        }
+                    ),
                 )
             }
         }
@@ -216,7 +236,7 @@ impl<'n, 't> Compiler<'n, 't> {
             }
             None => {
                 if name == "tf" {
-                    let last = self.names.phases.max(1) - 1;
+                    let last = self.names.phases.len().max(1) - 1;
                     return Ok(self.builder.push(Op::Input(2, last as u32)));
                 }
                 if state.is_some() {
@@ -316,7 +336,7 @@ impl<'n, 't> Compiler<'n, 't> {
                 arity(1)?;
             }
             let source = if name == "initial" { 0 } else { 1 };
-            let phases = self.names.phases.max(1);
+            let phases = self.names.phases.len().max(1);
             let phase = match args.get(1) {
                 Some(a) => self.phase_index(a, column)?,
                 None if name == "initial" => 0,

@@ -666,7 +666,7 @@ pub(crate) fn compile_one_phase(
             .collect(),
         definitions: Vec::new(),
         tables: table_refs,
-        phases: file.phases.len(),
+        phases: file.phases.iter().map(|p| p.name.clone()).collect(),
     };
     for (i, d) in model.definitions.iter().enumerate() {
         let e = parse_at(&format!("model.definitions[{i}].expr"), &d.expr)?;

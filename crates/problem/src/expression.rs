@@ -314,6 +314,14 @@ impl Parser {
     }
 }
 
+/// True when `text` is one name of the expression language (a letter or `_`, then letters,
+/// digits or `_`), so that an expression can refer to it.
+pub fn is_identifier(text: &str) -> bool {
+    let mut chars = text.chars();
+    matches!(chars.next(), Some(c) if c.is_alphabetic() || c == '_')
+        && chars.all(|c| c.is_alphanumeric() || c == '_')
+}
+
 /// Parses `text` into a syntax tree.
 pub fn parse(text: &str) -> Result<Expr, ParseError> {
     let mut parser = Parser {

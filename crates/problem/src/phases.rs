@@ -410,7 +410,7 @@ fn jump_tape(
             .collect(),
         definitions: Vec::new(),
         tables: table_refs,
-        phases: 0,
+        phases: Vec::new(),
     };
     for (i, d) in model.definitions.iter().enumerate() {
         let e = parse_at(&format!("model.definitions[{i}].expr"), &d.expr)?;

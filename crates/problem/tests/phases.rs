@@ -318,13 +318,30 @@ fn the_objective_and_boundary_constraints_see_every_phase_s_end_states_and_times
     assert!((solution.phases[0].times.1 - 0.6).abs() < 1e-9);
     let end_up = solution.states[solution.phases[0].nodes.1][0];
     assert!((end_up - 0.6).abs() < 1e-8, "x(t_1) = {end_up}");
-    // a phase index out of range, or not an integer, is an error at its expression
-    for (expr, index) in [("final(x, 2)", "from 0 to 1"), ("tf(0.5)", "from 0 to 1")] {
+    // a phase index out of range, not an integer or not a phase's name is an error at its
+    // expression, which lists the names
+    for (expr, index) in [
+        ("final(x, 2)", "from 0 to 1"),
+        ("tf(0.5)", "from 0 to 1"),
+        ("final(x, sideways)", "or a phase's name (up, down)"),
+    ] {
         let bad = text.replace("3 * final(x, 0) - final(x)", expr);
         let e = compile(&bad).unwrap_err();
         assert_eq!(e.path, "objective.maximize", "{e}");
         assert!(e.message.contains(index), "{e}");
     }
+    // the phases by name: the same problem and optimum
+    let named = text
+        .replace(
+            "3 * final(x, 0) - final(x)",
+            "3 * final(x, up) - final(x, down)",
+        )
+        .replace("\"expr\": \"tf(0)\"", "\"expr\": \"tf(up)\"");
+    assert!(named.contains("tf(up)") && named.contains("final(x, down)"));
+    let compiled = compile(&named).unwrap();
+    let by_name = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+    assert_eq!(by_name.status, SqpStatus::Converged);
+    assert_eq!(by_name.objective, solution.objective);
 }
 
 #[test]

@@ -416,13 +416,17 @@ pub(crate) fn build_tables(
 }
 
 /// Splits the objective into the endpoint (Mayer) part and the integrand of its integral
-/// terms, both with `sign` applied. Returns (mayer, integrand) syntax trees.
+/// terms, both with `sign` applied. Returns (mayer, integrand) syntax trees. A phase's
+/// integral `integral(e, j)` is a term of phase j's integrand only: with `running_phase`
+/// `Some(i)` (compiling phase i's model) the terms of other phases are 0; with `None` (the
+/// whole problem) every term counts.
 fn split_objective(
     path: &str,
     e: &Expr,
     sign: f64,
     names: &Names,
     tables: &Tables,
+    running_phase: Option<usize>,
 ) -> Result<(Vec<Expr>, Vec<Expr>), InputError> {
     fn terms<'e>(e: &'e Expr, sign: f64, out: &mut Vec<(f64, &'e Expr)>) {
         match e {
@@ -483,25 +487,58 @@ fn split_objective(
             mayer.push(scaled(s, term));
             continue;
         }
-        let integrand = |e: &Expr| -> Option<Expr> {
+        // the phase of `integral(e, j)`: its index or its name
+        let phase_of = |arg: &Expr, column: usize| -> Result<usize, InputError> {
+            let found = match arg {
+                Expr::Number(v) if v.fract() == 0.0 && *v >= 0.0 => {
+                    Some(*v as usize).filter(|&j| j < names.phases.len())
+                }
+                Expr::Name { name, .. } => names.phases.iter().position(|p| p == name),
+                _ => None,
+            };
+            found.ok_or_else(|| {
+                InputError::new(
+                    path,
+                    with_column(
+                        &if names.phases.is_empty() {
+                            "integral(e, j) names phase j of a multi-phase problem; this problem has one phase, write integral(e)".to_string()
+                        } else {
+                            format!(
+                                "the phase of integral(e, j) must be an integer from 0 to {} or a phase's name",
+                                names.phases.len() - 1
+                            )
+                        },
+                        column,
+                    ),
+                )
+            })
+        };
+        let integrand = |e: &Expr| -> Result<Option<Expr>, InputError> {
             match e {
                 Expr::Call { name, args, .. } if name == "integral" && args.len() == 1 => {
-                    Some(args[0].clone())
+                    Ok(Some(args[0].clone()))
                 }
-                _ => None,
+                Expr::Call { name, args, column } if name == "integral" && args.len() == 2 => {
+                    let j = phase_of(&args[1], *column)?;
+                    Ok(Some(match running_phase {
+                        Some(i) if i != j => Expr::Number(0.0),
+                        _ => args[0].clone(),
+                    }))
+                }
+                _ => Ok(None),
             }
         };
         let found = match term {
-            Expr::Call { .. } => integrand(term).map(|i| (1.0, i)),
-            Expr::Binary(BinaryOp::Mul, a, b) if !b.calls("integral") => match integrand(a) {
+            Expr::Call { .. } => integrand(term)?.map(|i| (1.0, i)),
+            Expr::Binary(BinaryOp::Mul, a, b) if !b.calls("integral") => match integrand(a)? {
                 Some(i) => Some((constant_factor(b)?, i)),
                 None => None,
             },
-            Expr::Binary(BinaryOp::Mul, a, b) if !a.calls("integral") => match integrand(b) {
+            Expr::Binary(BinaryOp::Mul, a, b) if !a.calls("integral") => match integrand(b)? {
                 Some(i) => Some((constant_factor(a)?, i)),
                 None => None,
             },
-            Expr::Binary(BinaryOp::Div, a, b) if !b.calls("integral") => match integrand(a) {
+            Expr::Binary(BinaryOp::Div, a, b) if !b.calls("integral") => match integrand(a)? {
                 Some(i) => Some((1.0 / constant_factor(b)?, i)),
                 None => None,
             },
@@ -578,7 +615,7 @@ fn finite_mid(lo: f64, hi: f64) -> Option<f64> {
 /// file refer to.
 pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProblem, InputError> {
     if file.phases.is_empty() {
-        compile_one_phase(file, base)
+        compile_one_phase(file, base, None)
     } else {
         crate::phases::compile_phases(file, base)
     }
@@ -589,6 +626,7 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
 pub(crate) fn compile_one_phase(
     file: &ProblemFile,
     base: &Path,
+    running_phase: Option<usize>,
 ) -> Result<CompiledProblem, InputError> {
     let model = &file.model;
     let vehicle = builtin_vehicle(model, base)?;
@@ -771,8 +809,14 @@ pub(crate) fn compile_one_phase(
     let objective_path = format!("objective.{}", sense.as_str());
     let objective = parse_at(&objective_path, text)?;
     let sign = if sense == Sense::Maximize { -1.0 } else { 1.0 };
-    let (mayer_terms, running_terms) =
-        split_objective(&objective_path, &objective, sign, &names, &tables)?;
+    let (mayer_terms, running_terms) = split_objective(
+        &objective_path,
+        &objective,
+        sign,
+        &names,
+        &tables,
+        running_phase,
+    )?;
     let mut c = Compiler::new(&names, TapeBuilder::new(&tables));
     let r = match sum(mayer_terms) {
         Some(e) => c

@@ -56,7 +56,8 @@ pub(crate) fn compile_phases(
     let mut whole = file.clone();
     whole.final_time = Some(FinalTimeSpec::Fixed(total_guess));
     whole.path_constraints = all_rows.clone();
-    let mut compiled = compile_one_phase(&whole, base).map_err(|e| rename(e, file, &offsets))?;
+    let mut compiled =
+        compile_one_phase(&whole, base, None).map_err(|e| rename(e, file, &offsets))?;
 
     let nx = compiled.states.len();
     let nu = compiled.controls.len();
@@ -121,7 +122,7 @@ pub(crate) fn compile_phases(
                 }
             })
             .collect();
-        let phase_problem = compile_one_phase(&one, base).map_err(|e| {
+        let phase_problem = compile_one_phase(&one, base, Some(j)).map_err(|e| {
             let e = rename(e, file, &offsets);
             if e.path.starts_with("model.dynamics.")
                 && spec

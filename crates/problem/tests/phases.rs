@@ -384,3 +384,75 @@ fn a_general_linkage_is_a_free_link_with_a_boundary_constraint_in_phase_values()
     assert!((before - d).abs() < 1e-8, "{before}");
     assert!((after - 0.75 * d).abs() < 1e-8, "{after}");
 }
+
+#[test]
+fn an_integral_of_one_phase_runs_in_that_phase_only() {
+    // x' = u, x(0) = 0, x(2) = 1, two phases of 1 s. Minimize the integral of u^2 over the
+    // first phase plus twice that over the second: u = 2/3, then 1/3, J = 4/9 + 2/9 = 2/3
+    // (piecewise-constant controls and RK4 are exact here). Without the second argument the
+    // integral runs over the whole horizon: u = 1/2 and J = 1/2.
+    let file = |objective: &str| {
+        format!(
+            r#"{{
+      "model": {{
+        "states": [{{"name": "x", "unit": "m"}}],
+        "controls": [{{"name": "u", "unit": "m/s"}}],
+        "dynamics": {{"x": "u"}}
+      }},
+      "initial": {{"x": 0}},
+      "final": {{"x": 1}},
+      "objective": {{"minimize": "{objective}"}},
+      "transcription": {{"intervals": 4}},
+      "phases": [
+        {{"name": "cheap", "duration": 1}},
+        {{"name": "dear", "duration": 1}}
+      ]
+    }}"#
+        )
+    };
+    for (objective, optimum, first) in [
+        (
+            "integral(u^2, 0) + 2 * integral(u^2, 1)",
+            2.0 / 3.0,
+            2.0 / 3.0,
+        ),
+        (
+            "integral(u^2, cheap) + integral(2 * u^2, dear)",
+            2.0 / 3.0,
+            2.0 / 3.0,
+        ),
+        ("integral(u^2) + integral(u^2, dear)", 2.0 / 3.0, 2.0 / 3.0),
+        ("integral(u^2)", 0.5, 0.5),
+    ] {
+        let compiled = compile(&file(objective)).unwrap();
+        let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+        assert_eq!(
+            solution.status,
+            SqpStatus::Converged,
+            "{objective}: {}",
+            solution.message
+        );
+        assert!(
+            (solution.objective - optimum).abs() < 1e-9,
+            "{objective}: {} against {optimum}",
+            solution.objective
+        );
+        let u = solution.controls[0][0];
+        assert!((u - first).abs() < 1e-8, "{objective}: u = {u}");
+    }
+    for (objective, needle) in [
+        ("integral(u^2, 2)", "from 0 to 1 or a phase's name"),
+        ("integral(u^2, lunch)", "from 0 to 1 or a phase's name"),
+    ] {
+        let e = compile(&file(objective)).unwrap_err();
+        assert_eq!(e.path, "objective.minimize", "{e}");
+        assert!(e.message.contains(needle), "{e}");
+    }
+    // one phase: the phase argument is an error that says how to write the integral
+    let one = file("integral(u^2, 0)");
+    let start = one.find("\"phases\"").unwrap();
+    let one = format!("{}\"final_time\": 2\n    }}", &one[..start]);
+    let e = compile(&one).unwrap_err();
+    assert_eq!(e.path, "objective.minimize", "{e}");
+    assert!(e.message.contains("write integral(e)"), "{e}");
+}

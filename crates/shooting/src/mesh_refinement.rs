@@ -211,37 +211,28 @@ pub(crate) fn next_grid(
 type SegmentNodes = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 impl<M: OcpModel> Transcription<'_, M> {
-    /// The nodes of a new grid (normalized node times `tau`, from 0 to 1) from this mesh's
-    /// solution `nodes`: states re-integrated accurately from the old node before each new
-    /// node with the old controls, piecewise-constant controls averaged over each new
-    /// interval (the old value where the interval lies inside an old one), piecewise-linear
-    /// controls interpolated, parameters and final time copied.
-    pub(crate) fn resample(&self, nodes: &NodeValues, tau: &[f64]) -> Result<NodeValues, String> {
-        let n_old = self.layout.intervals;
-        let (states, controls) = self.resample_segment(nodes, 0, n_old, tau)?;
-        let n_new = tau.len() - 1;
-        Ok(NodeValues {
-            states,
-            controls,
-            parameters: vec![nodes.parameters[n_old].clone(); n_new + 1],
-            final_times: vec![nodes.final_times[n_old]; n_new + 1],
-            phase_end_times: vec![Vec::new(); n_new + 1],
-        })
-    }
-
-    /// [`Self::resample`] of a multi-phase solution: phase j's nodes on its new normalized
-    /// node times `taus[j]` (0 to 1 over the phase), each phase from its own old nodes;
-    /// parameters and phase end times copied from the last node.
-    pub(crate) fn resample_phases(
+    /// The nodes of new grids from this mesh's solution `nodes`, phase by phase (one phase:
+    /// the whole horizon): phase j's nodes at its new normalized node times `taus[j]` (0 to
+    /// 1 over the phase), from its own old nodes. States are re-integrated accurately from
+    /// the old node before each new node with the old controls, piecewise-constant controls
+    /// averaged over each new interval (the old value where the interval lies inside an old
+    /// one), piecewise-linear controls interpolated; parameters, final time and phase end
+    /// times copied from the last node.
+    pub(crate) fn resample(
         &self,
         nodes: &NodeValues,
         taus: &[Vec<f64>],
     ) -> Result<NodeValues, String> {
         let l = &self.layout;
         let n_old = l.intervals;
+        let segments = if l.phase_nodes.is_empty() {
+            vec![(0, n_old)]
+        } else {
+            l.phase_nodes.clone()
+        };
         let mut states = Vec::new();
         let mut controls = Vec::new();
-        for (&(first, last), tau) in l.phase_nodes.iter().zip(taus) {
+        for (&(first, last), tau) in segments.iter().zip(taus) {
             let (s, c) = self.resample_segment(nodes, first, last, tau)?;
             states.extend(s);
             controls.extend(c);
@@ -730,13 +721,10 @@ pub(crate) fn solve_refined<M: OcpModel>(
             &solution.sqp.constraint_multipliers,
             &solution.sqp.bound_multipliers,
         );
-        let resampled = if phases.is_empty() {
-            transcription.resample(&nodes, &taus[0])
-        } else {
-            transcription.resample_phases(&nodes, &taus)
-        };
         start = Some((
-            resampled.map_err(|m| ProblemError::new("transcription.refinement", m))?,
+            transcription
+                .resample(&nodes, &taus)
+                .map_err(|m| ProblemError::new("transcription.refinement", m))?,
             profile,
         ));
         if phases.is_empty() {

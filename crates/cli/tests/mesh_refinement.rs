@@ -30,6 +30,16 @@ fn ascent_solve(problem: &Path, out: &Path, extra: &[&str]) -> Output {
         .expect("run the ascent binary")
 }
 
+/// The run ended with exit code 0 (its stderr is the message otherwise).
+fn expect_success(o: &Output) {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn read(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -135,12 +145,7 @@ fn a_result_grid_is_a_problem_files_grid() {
     std::fs::write(&given, serde_json::to_string(&problem).unwrap()).unwrap();
     let out = d.join("given.json");
     let o = ascent_solve(&given, &out, &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    expect_success(&o);
     let again = read(&out);
     let (a, b) = (number(&r["objective"]), number(&again["objective"]));
     assert!((a - b).abs() / a < 1e-8, "{a} against {b}");
@@ -164,12 +169,7 @@ fn the_mesh_plot_draws_every_interval_and_the_tolerance() {
         &out,
         &["--refine", "1e-6", "--plots", plots.to_str().unwrap()],
     );
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    expect_success(&o);
     let n = read(&out)["mesh"]["interval_errors"]
         .as_array()
         .unwrap()
@@ -223,12 +223,7 @@ fn refinement_refines_every_phase() {
         &out,
         &["--refine", "1e-6", "--plots", plots.to_str().unwrap()],
     );
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    expect_success(&o);
     let r = read(&out);
     let exact = (std::f64::consts::PI / 32.174f64).sqrt();
     let objective = number(&r["objective"]);
@@ -271,12 +266,7 @@ fn refinement_refines_every_phase() {
     std::fs::write(&given, problem.to_string()).unwrap();
     let again_out = d.join("given.json");
     let o = ascent_solve(&given, &again_out, &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    expect_success(&o);
     let again = number(&read(&again_out)["objective"]);
     assert!(
         (again - objective).abs() / objective < 1e-9,
@@ -293,12 +283,7 @@ fn delta_iii_refined_reaches_betts_optimum() {
     let file = root().join("problems/benchmarks/delta-iii-launch.json");
     let out = d.join("refined.json");
     let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    expect_success(&o);
     let r = read(&out);
     let betts = 7529.712;
     let objective = number(&r["objective"]);

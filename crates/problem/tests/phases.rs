@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use ascent_problem::{compile_problem, parse_problem_file, CompiledProblem, InputError};
-use ascent_shooting::{solve, FinalTime, OcpModel};
+use ascent_shooting::{solve, FinalTime, OcpModel, OcpSolution};
 use ascent_sqp::SqpStatus;
 
 /// The double integrator from rest at x = 0 to rest at x = 1: u = a (a constant) in the
@@ -44,6 +44,19 @@ const TWO_PHASE: &str = r#"{
 fn compile(text: &str) -> Result<CompiledProblem, InputError> {
     let file = parse_problem_file(text)?;
     compile_problem(&file, Path::new("."))
+}
+
+/// Compiles and solves `text`, which must end Converged.
+fn solve_converged(text: &str) -> OcpSolution {
+    let compiled = compile(text).unwrap();
+    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
+    assert_eq!(
+        solution.status,
+        SqpStatus::Converged,
+        "{}",
+        solution.message
+    );
+    solution
 }
 
 /// With acceleration a, then braking at 1 after losing `loss` of speed:
@@ -257,14 +270,7 @@ fn a_jump_in_the_end_state_is_applied_exactly() {
         "\"jump\": {\"v\": \"-loss\"}",
         "\"jump\": {\"v\": \"-loss * v\"}",
     );
-    let compiled = compile(&text).unwrap();
-    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
-    assert_eq!(
-        solution.status,
-        SqpStatus::Converged,
-        "{}",
-        solution.message
-    );
+    let solution = solve_converged(&text);
     let d1 = (2.0 / (1.0 + (1.0 - f) * (1.0 - f))).sqrt();
     let tf = (2.0 - f) * d1;
     assert!(
@@ -301,14 +307,7 @@ fn the_objective_and_boundary_constraints_see_every_phase_s_end_states_and_times
         {"name": "down", "duration": {"lower": 0.1, "upper": 1.9, "guess": 1}}
       ]
     }"#;
-    let compiled = compile(text).unwrap();
-    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
-    assert_eq!(
-        solution.status,
-        SqpStatus::Converged,
-        "{}",
-        solution.message
-    );
+    let solution = solve_converged(text);
     // maximized: the NLP minimizes the negated objective
     assert!(
         (-solution.objective - 2.6).abs() < 1e-8,
@@ -363,14 +362,7 @@ fn a_general_linkage_is_a_free_link_with_a_boundary_constraint_in_phase_values()
   \"boundary_constraints\": [{\"name\": \"speed loss\", \"expr\": \"initial(v, 1) - final(v, 0) + tf(0) / 4\", \"lower\": 0, \"upper\": 0, \"unit\": \"m/s\"}],",
         );
     assert!(text.contains("speed loss") && text.contains("\"free\": [\"v\"]"));
-    let compiled = compile(&text).unwrap();
-    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
-    assert_eq!(
-        solution.status,
-        SqpStatus::Converged,
-        "{}",
-        solution.message
-    );
+    let solution = solve_converged(&text);
     let d = 4.0 * 2f64.sqrt() / 5.0;
     assert!(
         (solution.final_time - 7.0 * d / 4.0).abs() < 1e-8,

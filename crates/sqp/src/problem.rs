@@ -111,6 +111,11 @@ pub struct NlpStructure {
     /// [`BlockEigenClipping`](crate::BlockEigenClipping) and
     /// [`HessianMode::BlockBfgs`](crate::HessianMode::BlockBfgs). Empty means one block.
     pub variable_blocks: Vec<Range<usize>>,
+    /// Constraints the elastic QP keeps hard (no slack): rows linear in x whose bounds the
+    /// variable bounds can always meet (for example bounds on differences of variables).
+    /// The plain and the elastic QP then satisfy them exactly, and so does every line-search
+    /// trial point once the iterate does. Empty: every row may be relaxed.
+    pub hard_rows: Vec<usize>,
 }
 
 impl NlpStructure {
@@ -125,6 +130,7 @@ impl NlpStructure {
             jacobian_pattern: Vec::new(),
             hessian_pattern: Vec::new(),
             variable_blocks: Vec::new(),
+            hard_rows: Vec::new(),
         }
     }
 
@@ -190,6 +196,12 @@ impl NlpStructure {
                     format!("entry (row {r}, col {c}) is in the lower triangle; give the upper-triangle entry (row {c}, col {r})"),
                 ));
             }
+        }
+        if let Some((k, r)) = (self.hard_rows.iter().enumerate()).find(|(_, &r)| r >= m) {
+            return Err(InputError::new(
+                format!("hard_rows[{k}]"),
+                format!("is row {r} but there are {m} constraints; list constraint indices"),
+            ));
         }
         if !self.variable_blocks.is_empty() {
             let mut next = 0;

@@ -329,17 +329,23 @@ impl QpSubproblem {
             kkt
         });
         // elastic: slack columns n + i (p_i) and n + m + i (q_i), rows `rows + ...`
+        let mut hard = vec![false; m];
+        for &i in &structure.hard_rows {
+            hard[i] = true;
+        }
         for i in 0..m {
             let (p, q) = (n + i, n + m + i);
-            if eq_row[i] != usize::MAX {
+            // a hard row's slacks stay out of it (their cost keeps them at 0)
+            let relaxed = |row: usize| row != usize::MAX && !hard[i];
+            if relaxed(eq_row[i]) {
                 terms.push((eq_row[i], p, Term::Constant(1.0)));
                 terms.push((eq_row[i], q, Term::Constant(-1.0)));
             }
-            if up_row[i] != usize::MAX {
+            if relaxed(up_row[i]) {
                 terms.push((up_row[i], p, Term::Constant(1.0)));
                 terms.push((up_row[i], q, Term::Constant(-1.0)));
             }
-            if lo_row[i] != usize::MAX {
+            if relaxed(lo_row[i]) {
                 terms.push((lo_row[i], p, Term::Constant(-1.0)));
                 terms.push((lo_row[i], q, Term::Constant(1.0)));
             }

@@ -404,3 +404,81 @@ fn log_goes_to_the_sink_and_results_are_deterministic() {
     assert_eq!(a.constraint_multipliers, b.constraint_multipliers);
     assert_eq!(a.history, b.history);
 }
+
+/// min (x0 - 3)^2 s.t. x0^2 = 1 and 0.01 x0 <= 0.02 (a linear row, scaled so that relaxing it
+/// is cheap in the l1 penalty). From x0 = 0.1 the linearization of x0^2 = 1 wants
+/// x0 = 5.05, beyond the linear row: the QP is inconsistent and the elastic QP runs.
+fn hard_row_problem<D: DualNum<Primitive = f64> + Copy>(x: &[D]) -> (D, Vec<D>) {
+    ((x[0] - 3.0).powi(2), vec![x[0].powi(2), x[0] * 0.01])
+}
+
+/// Records the largest x0 at which the constraints were evaluated (every trial point).
+struct Recording {
+    inner: DenseAdNlp,
+    largest: f64,
+}
+
+impl Nlp for Recording {
+    fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
+        self.inner.objective(x)
+    }
+    fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.gradient(x, g)
+    }
+    fn constraints(&mut self, x: &[f64], c: &mut [f64]) -> Result<(), EvalError> {
+        self.largest = self.largest.max(x[0]);
+        self.inner.constraints(x, c)
+    }
+    fn jacobian_values(&mut self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.jacobian_values(x, v)
+    }
+    fn lagrangian_hessian_values(
+        &mut self,
+        x: &[f64],
+        objective_factor: f64,
+        multipliers: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        self.inner
+            .lagrangian_hessian_values(x, objective_factor, multipliers, values)
+    }
+}
+
+#[test]
+fn hard_rows_hold_at_every_trial_point_of_elastic_steps() {
+    for hard in [false, true] {
+        let mut nlp = Recording {
+            inner: DenseAdNlp::new(1, 2, hard_row_problem::<HyperDual64>),
+            largest: f64::NEG_INFINITY,
+        };
+        let mut structure = nlp.inner.structure(
+            vec![f64::NEG_INFINITY],
+            vec![f64::INFINITY],
+            vec![1.0, f64::NEG_INFINITY],
+            vec![1.0, 0.02],
+        );
+        if hard {
+            structure.hard_rows = vec![1];
+        }
+        let r = Sqp::new(structure, quiet(HessianMode::Exact))
+            .unwrap()
+            .solve(&mut nlp, &[0.1])
+            .unwrap();
+        assert_eq!(r.status, SqpStatus::Converged, "hard {hard}: {}", r.message);
+        assert!((r.x[0] - 1.0).abs() < 1e-8, "hard {hard}: x = {:?}", r.x);
+        if hard {
+            assert!(nlp.largest <= 2.0 + 1e-12, "x0 reached {}", nlp.largest);
+        } else {
+            // the relaxed row lets the first elastic step past x0 = 2
+            assert!(nlp.largest > 2.0, "x0 stayed below {}", nlp.largest);
+        }
+    }
+    // a hard row must be a constraint
+    let nlp = DenseAdNlp::new(1, 2, hard_row_problem::<HyperDual64>);
+    let mut structure = nlp.structure(vec![-1.0], vec![1.0], vec![1.0, -1.0], vec![1.0, 1.0]);
+    structure.hard_rows = vec![2];
+    let e = Sqp::new(structure, quiet(HessianMode::Exact))
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("hard_rows[0]"), "{e}");
+}

@@ -59,6 +59,7 @@ impl DenseAdNlp {
             jacobian_pattern,
             hessian_pattern,
             variable_blocks: Vec::new(),
+            hard_rows: Vec::new(),
         }
     }
 

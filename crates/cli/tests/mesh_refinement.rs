@@ -297,3 +297,46 @@ fn delta_iii_refined_reaches_betts_optimum() {
     assert_eq!(r["mesh"]["refinement"]["tolerance_met"], true);
     assert_eq!(r["phases"].as_array().unwrap().len(), 4);
 }
+
+/// Phases of two control parameterizations refined together: minimize
+/// `integral((u - sin 3t)^2)` with `x' = u` from x = 0 to x = 1 over [0, 2], piecewise-constant
+/// controls in the first phase, linear in the second. The optimum is u = sin 3t + c with
+/// c = (1 - (1 - cos 6) / 3) / 2, objective 2 c^2.
+#[test]
+fn refinement_refines_phases_of_either_control_parameterization() {
+    let d = scratch("mixed-controls");
+    let file = d.join("track.json");
+    let problem = serde_json::json!({
+        "model": {"states": [{"name": "x", "unit": "1"}],
+                  "controls": [{"name": "u", "unit": "1", "lower": -5, "upper": 5}],
+                  "dynamics": {"x": "u"}},
+        "initial": {"x": 0}, "final": {"x": 1}, "time_unit": "1",
+        "objective": {"minimize": "integral((u - sin(3 * t))^2)"},
+        "transcription": {"intervals": 4},
+        "phases": [
+            {"name": "constant", "duration": 1},
+            {"name": "linear", "duration": 1, "transcription": {"controls": "linear"}}
+        ]
+    });
+    std::fs::write(&file, problem.to_string()).unwrap();
+    let out = d.join("result.json");
+    let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
+    expect_success(&o);
+    let r = read(&out);
+    let c = (1.0 - (1.0 - 6f64.cos()) / 3.0) / 2.0;
+    let exact = 2.0 * c * c;
+    let objective = number(&r["objective"]);
+    assert!(
+        ((objective - exact) / exact).abs() < 1e-5,
+        "{objective} against the closed form {exact}"
+    );
+    assert_eq!(
+        r["mesh"]["refinement"]["tolerance_met"], true,
+        "{}",
+        r["mesh"]
+    );
+    // both phases were refined
+    for p in r["phases"].as_array().unwrap() {
+        assert!(p["grid"].as_array().unwrap().len() > 4, "{}", p["name"]);
+    }
+}

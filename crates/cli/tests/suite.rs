@@ -45,7 +45,7 @@ const CASES: &[Case] = &[
     Case { name: "goddard-three-phase", iterations: 16, published: 1.01283, published_tolerance: 2e-5 },
     // Betts Example 6.15, four phases with mass drops (validation/reference/delta-iii-launch.md);
     // 7.3e-5 at 15/15/20/50 intervals, 1.8e-5 at twice as many (IPOPT 124)
-    Case { name: "delta-iii-launch", iterations: 77, published: 7529.712, published_tolerance: 1e-4 },
+    Case { name: "delta-iii-launch", iterations: 63, published: 7529.712, published_tolerance: 1e-4 },
     // COPS 3.0; 7.9e-6 at N = 50, linear controls (IPOPT 348); its constant-slope guess makes
     // the linearized end conditions inconsistent: the elastic step's true violation decides
     Case { name: "hanging-chain", iterations: 53, published: 5.06852, published_tolerance: 2e-5 },
@@ -226,7 +226,7 @@ fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optim
     assert_eq!(phases[1]["name"], "zoom");
     let zoom = phases[1]["duration"].as_f64().unwrap();
     assert!(zoom.abs() < 1e-6, "the zoom lasts {zoom} s");
-    assert_eq!(r["iterations"], 60);
+    assert_eq!(r["iterations"], 61);
 }
 
 /// The entry of `file` in a same-NLP reference file.

@@ -82,9 +82,19 @@ pub struct PhaseSpec {
     /// Values of `model.constants` in this phase (by name; each must be a model constant).
     #[serde(default)]
     pub constants: BTreeMap<String, ConstantSpec>,
-    /// Dynamics of some states in this phase, replacing `model.dynamics` (user models).
+    /// Dynamics of some states in this phase, replacing `model.dynamics` (user models); in
+    /// a problem on the built-in vehicle, every state's, replacing the vehicle's equations of
+    /// motion in this phase (a user-model phase over the vehicle's states and controls).
     #[serde(default)]
     pub dynamics: BTreeMap<String, String>,
+    /// The built-in model this phase runs on (`"generic-hypersonic-vehicle"`), in a problem
+    /// whose user model has the vehicle's states and controls.
+    #[serde(default)]
+    pub builtin: Option<String>,
+    /// The vehicle parameters of a phase on the built-in vehicle (a file path relative to the
+    /// problem file, or an object; default: `model.parameters`, else the defaults).
+    #[serde(default)]
+    pub parameters: Option<serde_json::Value>,
     /// Bounds of states in this phase, on top of `model.states`' (by name).
     #[serde(default)]
     pub states: BTreeMap<String, BoundsSpec>,
@@ -103,6 +113,33 @@ pub struct PhaseSpec {
     /// The link to the next phase (default: every state continuous).
     #[serde(default)]
     pub link: LinkSpec,
+    /// The phase's controls and integrator, replacing keys of `transcription` (default: its
+    /// values).
+    #[serde(default)]
+    pub transcription: Option<PhaseTranscriptionSpec>,
+}
+
+/// A phase's `transcription`: the control parameterization and integrator keys it replaces
+/// in the problem's.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseTranscriptionSpec {
+    /// Control parameterization of the phase (default `transcription.controls`).
+    #[serde(default)]
+    pub controls: Option<ControlsSpec>,
+    /// Integrator of the phase's intervals (default `transcription.integrator`).
+    #[serde(default)]
+    pub integrator: Option<IntegratorSpec>,
+    /// RK4 steps per interval (default `transcription.steps`).
+    #[serde(default)]
+    pub steps: Option<usize>,
+    /// Relative tolerance of the adaptive integrators (default `transcription.rtol`).
+    #[serde(default)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the adaptive integrators, state units (default
+    /// `transcription.atol`).
+    #[serde(default)]
+    pub atol: Option<f64>,
 }
 
 /// Bounds of one variable in a phase.

@@ -10,7 +10,8 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use ascent_shooting::{Bounds, FinalTime, Phase};
+use ascent_ode::{AdaptiveOptions, Method};
+use ascent_shooting::{Bounds, ControlParameterization, FinalTime, Phase};
 
 use crate::compile::{Compiler, Names};
 use crate::convert::{
@@ -19,7 +20,9 @@ use crate::convert::{
 };
 use crate::error::InputError;
 use crate::expression::Expr;
-use crate::format::{ConstraintSpec, FinalTimeSpec, GuessSpec, ProblemFile};
+use crate::format::{
+    ConstraintSpec, ControlsSpec, FinalTimeSpec, GuessSpec, IntegratorSpec, PhaseSpec, ProblemFile,
+};
 use crate::tape::TapeBuilder;
 
 /// Compiles a problem file with `phases`.
@@ -67,6 +70,7 @@ pub(crate) fn compile_phases(
     let mut models = Vec::with_capacity(file.phases.len());
     let mut phases = Vec::with_capacity(file.phases.len());
     let mut jumps = Vec::new();
+    let mut any_vehicle = false;
     for (j, spec) in file.phases.iter().enumerate() {
         let at = |key: &str| format!("phases[{j}].{key}");
         // the phase as a one-phase file: its constants and dynamics, and the path rows of
@@ -86,13 +90,8 @@ pub(crate) fn compile_phases(
             }
             one.model.constants.insert(name.clone(), value.clone());
         }
+        let on_vehicle = phase_model(&mut one, spec, j, &state_names)?;
         for (name, text) in &spec.dynamics {
-            if one.model.builtin.is_some() {
-                return Err(InputError::new(
-                    at("dynamics"),
-                    "the built-in vehicle brings its own equations of motion; remove the phase's dynamics",
-                ));
-            }
             if !state_names.contains(name) {
                 return Err(InputError::new(
                     at(&format!("dynamics.{name}")),
@@ -124,7 +123,27 @@ pub(crate) fn compile_phases(
             .collect();
         let phase_problem = compile_one_phase(&one, base, Some(j)).map_err(|e| {
             let e = rename(e, file, &offsets);
-            if e.path.starts_with("model.dynamics.")
+            let vehicle_check = [
+                "model.builtin",
+                "model.parameters",
+                "model.states",
+                "model.controls",
+                "model.static_parameters",
+            ];
+            if on_vehicle
+                && file.model.builtin.is_none()
+                && vehicle_check.contains(&e.path.as_str())
+            {
+                // the vehicle's checks of a user model's states, controls and parameters
+                let field = if e.path == "model.parameters" && spec.parameters.is_some() {
+                    "parameters"
+                } else {
+                    "builtin"
+                };
+                InputError::new(at(field), format!("{}: {}", e.path, e.message))
+            } else if on_vehicle && e.path == "model.parameters" && spec.parameters.is_some() {
+                InputError::new(at("parameters"), e.message)
+            } else if e.path.starts_with("model.dynamics.")
                 && spec
                     .dynamics
                     .contains_key(&e.path["model.dynamics.".len()..])
@@ -134,6 +153,7 @@ pub(crate) fn compile_phases(
                 e
             }
         })?;
+        any_vehicle |= on_vehicle;
         let mut model = phase_problem.problem.model;
         model.labels = compiled.problem.model.labels.clone();
         models.push(model);
@@ -227,6 +247,8 @@ pub(crate) fn compile_phases(
             intervals: spec.intervals.unwrap_or(file.transcription.intervals),
             grid: spec.grid.clone(),
             duration: durations[j],
+            controls: phase_controls(spec),
+            integrator: phase_integrator(file, spec, j)?,
             start_state,
             end_state,
             state,
@@ -262,6 +284,9 @@ pub(crate) fn compile_phases(
         },
     };
     problem.scaling.time = total_guess;
+    if any_vehicle && file.time_unit.is_none() {
+        compiled.time_unit = "s".to_string();
+    }
     problem.model.phases = models;
     problem.model.jumps = jumps;
     problem.phases = phases;
@@ -277,6 +302,134 @@ pub(crate) fn compile_phases(
         }
     }
     Ok(compiled)
+}
+
+/// Sets the model phase j runs on in its one-phase file `one`: the built-in vehicle
+/// (`phases[j].builtin`, or the problem's model without phase dynamics; `phases[j].parameters`
+/// replacing `model.parameters`) or a user model (the model's dynamics with the phase's, or
+/// in a problem on the vehicle the phase's dynamics of every state). Returns true for the
+/// vehicle.
+fn phase_model(
+    one: &mut ProblemFile,
+    spec: &PhaseSpec,
+    j: usize,
+    state_names: &[String],
+) -> Result<bool, InputError> {
+    let at = |key: &str| format!("phases[{j}].{key}");
+    let problem_on_vehicle = one.model.builtin.is_some();
+    if spec.builtin.is_some() && !spec.dynamics.is_empty() {
+        return Err(InputError::new(
+            at("dynamics"),
+            "a phase on the built-in vehicle runs on the vehicle's equations of motion; remove phases[j].dynamics, or phases[j].builtin to make it a user-model phase",
+        ));
+    }
+    let on_vehicle = spec.builtin.is_some() || (problem_on_vehicle && spec.dynamics.is_empty());
+    if let (true, Some(unit)) = (on_vehicle, &one.time_unit) {
+        if unit != "s" {
+            return Err(InputError::new(
+                "time_unit",
+                format!("is '{unit}', but phases[{j}] runs on the built-in vehicle, whose equations are in seconds; set \"time_unit\": \"s\" and give the durations in s"),
+            ));
+        }
+    }
+    if !on_vehicle {
+        if spec.parameters.is_some() {
+            return Err(InputError::new(
+                at("parameters"),
+                "parameters belong to a phase on the built-in vehicle; remove them, or give phases[j].builtin",
+            ));
+        }
+        if problem_on_vehicle {
+            let missing: Vec<&str> = state_names
+                .iter()
+                .filter(|s| !spec.dynamics.contains_key(*s))
+                .map(String::as_str)
+                .collect();
+            if !missing.is_empty() {
+                return Err(InputError::new(
+                    at("dynamics"),
+                    format!(
+                        "in a problem on the built-in vehicle, a phase's dynamics replace the vehicle's equations of motion and need every state: add {}",
+                        missing.join(", ")
+                    ),
+                ));
+            }
+            one.model.builtin = None;
+            one.model.parameters = None;
+        }
+        return Ok(false);
+    }
+    if let Some(builtin) = &spec.builtin {
+        if !problem_on_vehicle {
+            one.model.parameters = None;
+        }
+        one.model.builtin = Some(builtin.clone());
+    }
+    if let Some(parameters) = &spec.parameters {
+        one.model.parameters = Some(parameters.clone());
+    }
+    one.model.dynamics.clear();
+    Ok(true)
+}
+
+/// Phase j's control parameterization (`None` without its own `transcription.controls`).
+fn phase_controls(spec: &PhaseSpec) -> Option<ControlParameterization> {
+    spec.transcription
+        .and_then(|t| t.controls)
+        .map(|c| match c {
+            ControlsSpec::Constant => ControlParameterization::PiecewiseConstant,
+            ControlsSpec::Linear => ControlParameterization::PiecewiseLinear,
+        })
+}
+
+/// Phase j's integrator from its `transcription` keys over the problem's (`None` without a
+/// `transcription` of its own).
+fn phase_integrator(
+    file: &ProblemFile,
+    spec: &PhaseSpec,
+    j: usize,
+) -> Result<Option<Method>, InputError> {
+    let Some(own) = spec.transcription else {
+        return Ok(None);
+    };
+    let at = |key: &str| format!("phases[{j}].transcription.{key}");
+    let t = &file.transcription;
+    let steps = own.steps.unwrap_or(t.steps);
+    if steps == 0 {
+        return Err(InputError::new(
+            at("steps"),
+            "= 0; RK4 needs at least 1 step per interval",
+        ));
+    }
+    let mut adaptive = AdaptiveOptions::default();
+    for (name, own, all, value) in [
+        ("rtol", own.rtol, t.rtol, &mut adaptive.rtol),
+        ("atol", own.atol, t.atol, &mut adaptive.atol),
+    ] {
+        let v = own.unwrap_or(all);
+        if !(v.is_finite() && v > 0.0) {
+            return Err(InputError::new(
+                at(name),
+                format!("= {v}; a tolerance must be > 0"),
+            ));
+        }
+        *value = v;
+    }
+    let integrator = own.integrator.unwrap_or(t.integrator);
+    if t.path_at_substeps && (integrator != IntegratorSpec::Rk4 || steps != t.steps) {
+        return Err(InputError::new(
+            format!("phases[{j}].transcription"),
+            format!(
+                "gives the phase another integrator, but transcription.path_at_substeps needs every phase on the same RK4 steps (the sub-step points are their ends): use \"integrator\": \"rk4\" with {} steps, or set path_at_substeps to false",
+                t.steps
+            ),
+        ));
+    }
+    Ok(Some(match integrator {
+        IntegratorSpec::Rk4 => Method::Rk4 { steps },
+        IntegratorSpec::Dopri5 => Method::Dopri5(adaptive),
+        IntegratorSpec::Dop853 => Method::Dop853(adaptive),
+    }))
 }
 
 /// Checks the phase list: names unique and non-empty, no options phases do not support.

@@ -448,3 +448,132 @@ fn an_integral_of_one_phase_runs_in_that_phase_only() {
     assert_eq!(e.path, "objective.minimize", "{e}");
     assert!(e.message.contains("write integral(e)"), "{e}");
 }
+
+/// `x' = x` from x = 1 over two phases of fixed duration 1, one interval each, on the
+/// integrators of `TA` and `TB` (each phase's `transcription`).
+const GROWTH: &str = r#"{
+  "model": {"states": [{"name": "x", "unit": "1"}], "dynamics": {"x": "x"}},
+  "initial": {"x": 1},
+  "time_unit": "1",
+  "objective": {"minimize": "final(x)"},
+  "transcription": {"intervals": 1, "steps": 4},
+  "phases": [
+    {"name": "a", "duration": 1, "transcription": TA},
+    {"name": "b", "duration": 1, "transcription": TB}
+  ]
+}"#;
+
+fn growth(a: &str, b: &str) -> String {
+    GROWTH.replace("TA", a).replace("TB", b)
+}
+
+/// RK4 with `steps` equal steps multiplies x' = x over a unit time by R(1/steps)^steps,
+/// R(h) = 1 + h + h^2/2 + h^3/6 + h^4/24 (its stability polynomial).
+fn rk4_growth(steps: i32) -> f64 {
+    let h = 1.0 / steps as f64;
+    (1.0 + h + h * h / 2.0 + h.powi(3) / 6.0 + h.powi(4) / 24.0).powi(steps)
+}
+
+#[test]
+fn each_phase_integrates_on_its_own_integrator() {
+    let e = std::f64::consts::E;
+    let adaptive = r#"{"integrator": "dopri5", "rtol": 1e-12, "atol": 1e-14}"#;
+    for (a, b, expected) in [
+        ("{}", "{}", rk4_growth(4) * rk4_growth(4)),
+        (r#"{"steps": 1}"#, "{}", rk4_growth(1) * rk4_growth(4)),
+        (
+            r#"{"steps": 1}"#,
+            r#"{"steps": 3}"#,
+            rk4_growth(1) * rk4_growth(3),
+        ),
+        (adaptive, r#"{"steps": 2}"#, e * rk4_growth(2)),
+        (
+            r#"{"integrator": "dop853", "rtol": 1e-12}"#,
+            adaptive,
+            e * e,
+        ),
+    ] {
+        let s = solve_converged(&growth(a, b));
+        let x = s.states.last().unwrap()[0];
+        assert!(
+            (x - expected).abs() < 1e-9 * expected,
+            "{a} then {b}: x(2) = {x}, expected {expected}"
+        );
+    }
+    // bad keys name the field
+    for (a, path, needle) in [
+        (
+            r#"{"steps": 0}"#,
+            "phases[0].transcription.steps",
+            "at least 1 step",
+        ),
+        (
+            r#"{"rtol": -1}"#,
+            "phases[0].transcription.rtol",
+            "must be > 0",
+        ),
+        (
+            r#"{"intervals": 3}"#,
+            "phases[0].transcription",
+            "unknown field `intervals`",
+        ),
+    ] {
+        let e = compile(&growth(a, "{}")).expect_err("bad input must fail");
+        assert!(e.path.starts_with(path), "{e}");
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+    // path_at_substeps needs the same RK4 steps in every phase
+    let text = growth("{}", adaptive)
+        .replace(r#""steps": 4}"#, r#""steps": 4, "path_at_substeps": true}"#)
+        .replace(
+            r#""time_unit": "1","#,
+            r#""time_unit": "1", "path_constraints": [{"expr": "x", "upper": 10}],"#,
+        );
+    let e = compile(&text).expect_err("path_at_substeps with dopri5");
+    assert_eq!(e.path, "phases[1].transcription", "{e}");
+    assert!(e.message.contains("same RK4 steps"), "{e}");
+}
+
+/// `x' = u` on two phases of duration 1 (2 intervals each), minimizing
+/// `integral((u - t)^2)`: the optimal control u = t is met exactly by piecewise-linear
+/// controls (objective 0) and by piecewise-constant ones to `h^3 / 12` per interval of
+/// length h (the best constant on an interval of a linear function), here 1/96 each.
+const TRACKING: &str = r#"{
+  "model": {"states": [{"name": "x", "unit": "1"}],
+            "controls": [{"name": "u", "unit": "1", "lower": -5, "upper": 5}],
+            "dynamics": {"x": "u"}},
+  "initial": {"x": 0},
+  "time_unit": "1",
+  "objective": {"minimize": "integral((u - t)^2)"},
+  "transcription": {"intervals": 2, "controls": "constant"},
+  "phases": [
+    {"name": "a", "duration": 1, "transcription": TA},
+    {"name": "b", "duration": 1, "transcription": TB}
+  ]
+}"#;
+
+#[test]
+fn each_phase_has_its_own_control_parameterization() {
+    let linear = r#"{"controls": "linear"}"#;
+    let interval = 0.5f64.powi(3) / 12.0;
+    for (a, b, expected) in [
+        ("{}", "{}", 4.0 * interval),
+        (linear, "{}", 2.0 * interval),
+        ("{}", linear, 2.0 * interval),
+        (linear, linear, 0.0),
+    ] {
+        let s = solve_converged(&TRACKING.replace("TA", a).replace("TB", b));
+        assert!(
+            (s.objective - expected).abs() < 1e-9,
+            "{a} then {b}: objective {}, expected {expected}",
+            s.objective
+        );
+        // a linear phase's controls are u = t at its nodes
+        if a == linear {
+            let (first, last) = s.phases[0].nodes;
+            for k in first..=last {
+                assert!((s.controls[k][0] - s.node_times[k]).abs() < 1e-7);
+            }
+        }
+    }
+}

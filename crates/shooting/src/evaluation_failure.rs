@@ -64,7 +64,7 @@ impl<M: OcpModel> Transcription<'_, M> {
         let nu = nodes.controls[k].len();
         let controls_at = |sigma: f64| -> Vec<f64> {
             let q = &nodes.controls[k];
-            if self.options.controls == ControlParameterization::PiecewiseLinear {
+            if self.layout.controls(k) == ControlParameterization::PiecewiseLinear {
                 let q1 = &nodes.controls[k + 1];
                 (0..nu).map(|i| q[i] + (q1[i] - q[i]) * sigma).collect()
             } else {
@@ -113,7 +113,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             found: Mutex::new(None),
         };
         let (x0, p) = self.interval_point(nodes, k);
-        let method = self.options.integrator;
+        let method = self.interval_method(k);
         let _ = match method {
             _ if self.layout.link[k] => crate::transcription::link_steps()
                 .propagate(&watch, 0.0, 1.0, &x0, &p)

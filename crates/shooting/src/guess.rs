@@ -181,8 +181,8 @@ impl<M: OcpModel> Transcription<'_, M> {
                     final_times: vec![tf; n + 1],
                     phase_end_times: vec![phase_end_times.clone(); n + 1],
                 };
-                let method = self.options.integrator;
                 for k in 0..n {
+                    let method = self.interval_method(k);
                     nodes.states[k] = self.clip_state(k, states[k].clone());
                     let (x0, p) = self.interval_point(&nodes, k);
                     let system = self.interval_system(k);

@@ -176,7 +176,7 @@ impl<M: OcpModel> Transcription<'_, M> {
         let method = accurate_method();
         let (tau_k, dtau) = (self.tau[k], self.tau[k + 1] - self.tau[k]);
         // (start, end) of each linear piece, as fractions of the interval, and its end values
-        let pieces: Vec<(f64, f64, Vec<f64>, Vec<f64>)> = match self.options.controls {
+        let pieces: Vec<(f64, f64, Vec<f64>, Vec<f64>)> = match self.layout.controls(k) {
             ControlParameterization::PiecewiseConstant => vec![(
                 0.0,
                 1.0,

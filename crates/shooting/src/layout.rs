@@ -18,7 +18,8 @@ pub(crate) struct Layout {
     pub nu: usize,
     /// Number of static parameters.
     pub np: usize,
-    pub controls: ControlParameterization,
+    /// Per phase (one entry for one phase): its control parameterization.
+    pub phase_controls: Vec<ControlParameterization>,
     pub free_time: bool,
     pub npath: usize,
     pub nboundary: usize,
@@ -62,7 +63,7 @@ impl Layout {
             nx,
             nu,
             np,
-            controls,
+            phase_controls: vec![controls],
             free_time,
             npath,
             nboundary,
@@ -90,7 +91,7 @@ impl Layout {
         nx: usize,
         nu: usize,
         np: usize,
-        controls: ControlParameterization,
+        controls: &[ControlParameterization],
         npath: usize,
         nboundary: usize,
         substeps: usize,
@@ -111,7 +112,7 @@ impl Layout {
             nx,
             nu,
             np,
-            controls,
+            phase_controls: controls.to_vec(),
             free_time: true,
             npath,
             nboundary,
@@ -131,7 +132,7 @@ impl Layout {
     fn finish(&mut self) {
         let intervals = self.intervals;
         self.path_node_list = (0..=intervals)
-            .filter(|&k| match self.controls {
+            .filter(|&k| match self.controls(k) {
                 ControlParameterization::PiecewiseLinear => true,
                 ControlParameterization::PiecewiseConstant => self.has_control(k),
             })
@@ -175,7 +176,19 @@ impl Layout {
 
     /// True when node k has its own control vector.
     pub fn has_control(&self, k: usize) -> bool {
-        !self.is_phase_end(k) || self.controls == ControlParameterization::PiecewiseLinear
+        !self.is_phase_end(k) || self.controls(k) == ControlParameterization::PiecewiseLinear
+    }
+
+    /// The control parameterization of node k's phase (for an interval k: of its phase; a
+    /// link's is its first node's).
+    pub fn controls(&self, k: usize) -> ControlParameterization {
+        self.phase_controls[self.node_phase[k]]
+    }
+
+    /// True when some phase has piecewise-linear controls.
+    pub fn any_linear(&self) -> bool {
+        self.phase_controls
+            .contains(&ControlParameterization::PiecewiseLinear)
     }
 
     /// Number of NLP variables.
@@ -264,7 +277,7 @@ impl Layout {
             return v;
         }
         v.extend(self.control(k).map(Some));
-        if self.controls == ControlParameterization::PiecewiseLinear {
+        if self.controls(k) == ControlParameterization::PiecewiseLinear {
             v.extend(self.control(k + 1).map(Some));
         }
         v.extend(self.parameter(k).map(Some));

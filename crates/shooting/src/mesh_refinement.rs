@@ -310,7 +310,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             }
         }
         states[n_new] = nodes.states[last].clone();
-        let controls: Vec<Vec<f64>> = match self.options.controls {
+        let controls: Vec<Vec<f64>> = match self.layout.controls(first) {
             ControlParameterization::PiecewiseConstant => {
                 let mut c: Vec<Vec<f64>> = (0..n_new)
                     .map(|j| {
@@ -429,7 +429,6 @@ impl<M: OcpModel> Transcription<'_, M> {
         let n = l.intervals;
         let row = |r: usize| constraints[r] / self.constraint_scale[r];
         let var = |v: usize| bounds[v] / self.variable_scale[v];
-        let constant = l.controls == ControlParameterization::PiecewiseConstant;
         let coordinate = self.mesh_coordinate();
         let ends = self.phase_end_nodes();
         let interior: Vec<usize> = (0..=n).filter(|k| !ends.contains(k)).collect();
@@ -452,7 +451,10 @@ impl<M: OcpModel> Transcription<'_, M> {
                 .iter()
                 .enumerate()
                 .map(|(i, &k)| {
-                    let w = self.node_weight(k, constant);
+                    let w = self.node_weight(
+                        k,
+                        l.controls(k) == ControlParameterization::PiecewiseConstant,
+                    );
                     l.path_rows(i).map(|r| row(r) / w).collect()
                 })
                 .collect(),
@@ -474,7 +476,10 @@ impl<M: OcpModel> Transcription<'_, M> {
             control: control_nodes
                 .iter()
                 .map(|&k| {
-                    let w = self.node_weight(k, constant);
+                    let w = self.node_weight(
+                        k,
+                        l.controls(k) == ControlParameterization::PiecewiseConstant,
+                    );
                     l.control(k).map(|v| var(v) / w).collect()
                 })
                 .collect(),
@@ -490,7 +495,6 @@ impl<M: OcpModel> Transcription<'_, M> {
         let n = l.intervals;
         let mut c = vec![0.0; l.constraints()];
         let mut b = vec![0.0; l.variables()];
-        let constant = l.controls == ControlParameterization::PiecewiseConstant;
         let coordinate = self.mesh_coordinate();
         for k in 0..n {
             let t = coordinate[k + 1];
@@ -505,7 +509,10 @@ impl<M: OcpModel> Transcription<'_, M> {
             }
         }
         for (i, &k) in l.path_nodes().iter().enumerate() {
-            let w = self.node_weight(k, constant);
+            let w = self.node_weight(
+                k,
+                l.controls(k) == ControlParameterization::PiecewiseConstant,
+            );
             for (r, v) in l
                 .path_rows(i)
                 .zip(profile_at(&p.path_tau, &p.path, coordinate[k]))
@@ -536,7 +543,10 @@ impl<M: OcpModel> Transcription<'_, M> {
                 b[v] = x * self.variable_scale[v];
             }
             if l.has_control(k) {
-                let w = self.node_weight(k, constant);
+                let w = self.node_weight(
+                    k,
+                    l.controls(k) == ControlParameterization::PiecewiseConstant,
+                );
                 for (v, x) in l.control(k).zip(profile_at(&p.control_tau, &p.control, at)) {
                     b[v] = x * w * self.variable_scale[v];
                 }
@@ -562,6 +572,9 @@ pub(crate) fn solve_refined<M: OcpModel>(
     refinement.validate()?;
     let mut transcription_options = options.transcription.clone();
     let mut phases = problem.phases.clone();
+    let phase_controls: Vec<ControlParameterization> = (phases.iter())
+        .map(|p| p.controls.unwrap_or(transcription_options.controls))
+        .collect();
     let mut meshes: Vec<MeshRecord> = Vec::new();
     let mut start: Option<(NodeValues, MultiplierProfile)> = None;
     loop {
@@ -624,7 +637,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
                 )
                 .map(|(grid, split, merged)| (vec![grid], split, merged))
             } else {
-                next_phase_grids(&solution, transcription_options.controls, refinement)
+                next_phase_grids(&solution, &phase_controls, refinement)
             }
         } else {
             None
@@ -745,7 +758,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
 /// pairs merged over all phases; `None` when no phase changes.
 fn next_phase_grids(
     solution: &OcpSolution,
-    controls: ControlParameterization,
+    controls: &[ControlParameterization],
     refinement: &MeshRefinement,
 ) -> Option<(Vec<Vec<f64>>, usize, usize)> {
     let mut grids: Vec<Vec<f64>> = solution.phases.iter().map(|p| p.grid.clone()).collect();
@@ -762,7 +775,7 @@ fn next_phase_grids(
             ..refinement.clone()
         };
         let errors = &solution.interval_errors[span.nodes.0..span.nodes.1];
-        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls, &budget) {
+        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls[j], &budget) {
             grids[j] = grid;
             split += s;
             merged += m;

@@ -97,6 +97,20 @@ pub(crate) fn validate(
                 ));
             }
         }
+        if let (true, Some(method)) = (options.path_at_substeps, phase.integrator) {
+            if method != options.integrator {
+                return Err(ProblemError::new(
+                    field("integrator"),
+                    format!(
+                        "is {method:?} but path_at_substeps needs every phase on the \
+                         transcription's integrator ({:?}: its step ends are the sub-step \
+                         points); remove the phase's integrator or set path_at_substeps to \
+                         false",
+                        options.integrator
+                    ),
+                ));
+            }
+        }
         if phase.linked.len() != nx {
             return Err(ProblemError::new(
                 field("linked"),

@@ -173,6 +173,11 @@ pub struct Phase {
     /// Bounds of the path constraints in the phase (a phase without a given constraint
     /// gives it infinite bounds).
     pub path: Bounds,
+    /// The phase's control parameterization (`None`: [`TranscriptionOptions::controls`]).
+    pub controls: Option<ControlParameterization>,
+    /// The phase's integrator (`None`: [`TranscriptionOptions::integrator`]), e.g. fewer
+    /// RK4 steps on a coast, or DOPRI5 where the dynamics are stiffer.
+    pub integrator: Option<Method>,
     /// Per state, for the link to the next phase: `true` joins the state continuously (plus
     /// the model's [`link_jump`](crate::OcpModel::link_jump)), `false` leaves the next
     /// phase's start value free (ignored in the last phase).
@@ -252,22 +257,32 @@ pub struct TranscriptionOptions {
     pub grid: Vec<f64>,
 }
 
+/// "piecewise-constant" or "piecewise-linear".
+fn controls_in_words(controls: ControlParameterization) -> &'static str {
+    match controls {
+        ControlParameterization::PiecewiseConstant => "piecewise-constant",
+        ControlParameterization::PiecewiseLinear => "piecewise-linear",
+    }
+}
+
+/// "RK4 with 4 steps per interval", "DOPRI5 (rtol 1e-8, atol 1e-10)".
+fn integrator_in_words(method: &Method) -> String {
+    match method {
+        Method::Rk4 { steps } => format!(
+            "RK4 with {steps} step{} per interval",
+            if *steps == 1 { "" } else { "s" }
+        ),
+        Method::Dopri5(a) => format!("DOPRI5 (rtol {:e}, atol {:e})", a.rtol, a.atol),
+        Method::Dop853(a) => format!("DOP853 (rtol {:e}, atol {:e})", a.rtol, a.atol),
+    }
+}
+
 impl TranscriptionOptions {
     /// In words, for logs and reports: "50 intervals, piecewise-constant controls, RK4 with
     /// 4 steps per interval" (", non-uniform grid" when `grid` is set).
     pub fn describe(&self) -> String {
-        let controls = match self.controls {
-            ControlParameterization::PiecewiseConstant => "piecewise-constant",
-            ControlParameterization::PiecewiseLinear => "piecewise-linear",
-        };
-        let integrator = match &self.integrator {
-            Method::Rk4 { steps } => format!(
-                "RK4 with {steps} step{} per interval",
-                if *steps == 1 { "" } else { "s" }
-            ),
-            Method::Dopri5(a) => format!("DOPRI5 (rtol {:e}, atol {:e})", a.rtol, a.atol),
-            Method::Dop853(a) => format!("DOP853 (rtol {:e}, atol {:e})", a.rtol, a.atol),
-        };
+        let controls = controls_in_words(self.controls);
+        let integrator = integrator_in_words(&self.integrator);
         format!(
             "{} intervals{}, {controls} controls, {integrator}",
             self.intervals,
@@ -294,7 +309,14 @@ impl TranscriptionOptions {
                 } else {
                     " (non-uniform)"
                 };
-                format!("{}: {} intervals{grid}", p.name, p.intervals)
+                let mut own = format!("{}: {} intervals{grid}", p.name, p.intervals);
+                if let Some(c) = p.controls.filter(|&c| c != self.controls) {
+                    own += &format!(", {} controls", controls_in_words(c));
+                }
+                if let Some(m) = p.integrator.filter(|m| *m != self.integrator) {
+                    own += &format!(", {}", integrator_in_words(&m));
+                }
+                own
             })
             .collect();
         let rest = text.split_once(", ").map_or("", |(_, rest)| rest);

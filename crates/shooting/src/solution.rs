@@ -235,7 +235,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             };
             let controls: Vec<Vec<f64>> = sigmas
                 .iter()
-                .map(|&j| match self.options.controls {
+                .map(|&j| match self.layout.controls(k) {
                     crate::ControlParameterization::PiecewiseConstant => nodes.controls[k].clone(),
                     crate::ControlParameterization::PiecewiseLinear => nodes.controls[k]
                         .iter()
@@ -261,7 +261,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             for ((xi, si), scale) in x.iter().zip(&nodes.states[k + 1]).zip(&self.scaling.state) {
                 deviation = deviation.max((xi - si).abs() / scale);
             }
-            let end = integrate(&system, &self.options.integrator, 0.0, 1.0, &x0, &p)
+            let end = integrate(&system, &self.interval_method(k), 0.0, 1.0, &x0, &p)
                 .map(|o| o.x_end)
                 .unwrap_or_else(|_| vec![f64::NAN; x0.len()]);
             errors.push(self.interval_error(nodes, k, &sigmas, &traj.states, &controls, &end));

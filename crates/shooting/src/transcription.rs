@@ -344,16 +344,10 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         } else {
             crate::phases::validate(&phases, &final_time, (nx, nu, npath), &options)?;
             let counts: Vec<usize> = phases.iter().map(|p| p.intervals).collect();
-            let layout = Layout::phased(
-                &counts,
-                nx,
-                nu,
-                np,
-                options.controls,
-                npath,
-                nboundary,
-                substeps,
-            );
+            let controls: Vec<ControlParameterization> = (phases.iter())
+                .map(|p| p.controls.unwrap_or(options.controls))
+                .collect();
+            let layout = Layout::phased(&counts, nx, nu, np, &controls, npath, nboundary, substeps);
             let tau = phases
                 .iter()
                 .flat_map(|p| crate::problem::node_fractions(p.intervals, &p.grid))
@@ -458,7 +452,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// controls `(q_0, q_1)`). The chained globals `(p_k, T_k)` are always stage states.
     fn stage_variables(&self, k: usize) -> (Vec<usize>, Vec<usize>) {
         let l = &self.layout;
-        match l.controls {
+        match l.controls(k) {
             ControlParameterization::PiecewiseConstant => (
                 l.state(k).chain(l.chained(k)).collect(),
                 l.control(k).collect(),
@@ -485,7 +479,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// problems/examples/parameter-estimation.json where the recursion took 12.
     pub fn stagewise_applicable(&self) -> bool {
         let l = &self.layout;
-        if l.nu == 0 || (l.phases > 0 && l.controls == ControlParameterization::PiecewiseLinear) {
+        if l.nu == 0 || (l.phases > 0 && l.any_linear()) {
             return false;
         }
         // the stages a variable belongs to: one, or two for a piecewise-linear node control
@@ -847,7 +841,20 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             jacobian_pattern: self.jacobian_pattern.clone(),
             hessian_pattern: self.hessian_pattern.clone(),
             variable_blocks: (0..=l.intervals).map(|k| l.block(k)).collect(),
+            hard_rows: self.phase_time_rows(),
         }
+    }
+
+    /// The rows linear in the phase end times (multi-phase only): the chain rows of their
+    /// copies and the duration rows. The elastic QP keeps them hard, so that no step gives
+    /// an interval a negative duration.
+    fn phase_time_rows(&self) -> Vec<usize> {
+        let l = &self.layout;
+        (0..l.intervals)
+            .flat_map(|k| l.chain_rows(k).skip(l.np))
+            .chain(l.duration_rows())
+            .filter(|_| l.phases > 0)
+            .collect()
     }
 
     /// Physical node values of the scaled NLP vector `x`.
@@ -978,12 +985,30 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
     }
 
+    /// The integrator of interval k: its phase's, else the transcription's.
+    pub(crate) fn interval_method(&self, k: usize) -> Method {
+        self.phases
+            .get(self.layout.node_phase[k])
+            .and_then(|p| p.integrator)
+            .unwrap_or(self.options.integrator)
+    }
+
+    /// RK4 step count of every interval when all use RK4 (links excluded), else `None`.
+    fn rk4_steps(&self) -> Option<Vec<usize>> {
+        (0..self.layout.intervals)
+            .map(|k| match self.interval_method(k) {
+                Method::Rk4 { steps } => Some(steps.max(1)),
+                _ => None,
+            })
+            .collect()
+    }
+
     pub(crate) fn interval_system(&self, k: usize) -> ShootingInterval<'_, M> {
         ShootingInterval {
             model: self.model,
             tau_start: self.tau[k],
             tau_length: self.tau[k + 1] - self.tau[k],
-            piecewise_linear: self.options.controls == ControlParameterization::PiecewiseLinear,
+            piecewise_linear: self.layout.controls(k) == ControlParameterization::PiecewiseLinear,
             final_time_fixed: self.layout.phases == 0 && self.layout.time(k).is_none(),
             phase: self.layout.node_phase[k],
             phased: self.layout.phases > 0,
@@ -1000,7 +1025,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         if quadrature == 1 {
             x0.push(0.0);
         }
-        let linear = self.options.controls == ControlParameterization::PiecewiseLinear;
+        let linear = self.layout.controls(k) == ControlParameterization::PiecewiseLinear;
         let nu = nodes.controls[k].len();
         let mut p =
             Vec::with_capacity(nu * (1 + usize::from(linear)) + nodes.parameters[k].len() + 2);
@@ -1068,12 +1093,11 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             return Ok(());
         }
         self.speculation.values_since_derivatives += 1;
-        let method = self.options.integrator;
-        if let Method::Rk4 { steps } = method {
+        if let Some(steps) = self.rk4_steps() {
             if self.speculation_due() {
                 // a failed second-order pass (a non-finite derivative) falls back to the
                 // value pass, whose own errors are the ones to report
-                if let Ok(tensors) = self.uniform_tensors(steps.max(1)) {
+                if let Ok(tensors) = self.uniform_tensors(&steps) {
                     let (ends, tensors): (Vec<_>, Vec<_>) = tensors
                         .into_iter()
                         .map(|(seq, t)| ((seq, t.x_end.clone()), t))
@@ -1095,6 +1119,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                     .map_err(|e| self.interval_eval_error(k, e))?;
                 return Ok((seq, end));
             }
+            let method = self.interval_method(k);
             match method {
                 Method::Rk4 { steps } => {
                     let seq = StepSequence::uniform(method.tableau(), steps.max(1));
@@ -1195,14 +1220,13 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// pass first.
     fn uniform_tensors(
         &self,
-        steps: usize,
+        steps: &[usize],
     ) -> Result<Vec<(StepSequence, SecondOrderTensor)>, EvalError> {
-        let tableau = self.options.integrator.tableau();
         self.map_intervals(|k| {
             let seq = if self.layout.link[k] {
                 link_steps()
             } else {
-                StepSequence::uniform(tableau, steps)
+                StepSequence::uniform(&ascent_ode::tableau::RK4, steps[k])
             };
             let tensor = self.interval_tensor(k, &seq)?;
             Ok((seq, tensor))
@@ -1286,7 +1310,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 final_time_fixed: false,
                 ..self.interval_system(k)
             },
-            steps: StepSequence::uniform(self.options.integrator.tableau(), steps),
+            steps: StepSequence::uniform(self.interval_method(k).tableau(), steps),
         }
     }
 

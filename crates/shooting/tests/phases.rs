@@ -2,12 +2,12 @@
 //! phase-dependent functions, a parameter-dependent state jump and free links, and
 //! bang-bang problems whose optimum is known in closed form.
 
-use ascent_ode::{RhsError, Scalar};
+use ascent_ode::{Method, RhsError, Scalar};
 use ascent_shooting::{
     solve, Bounds, ControlParameterization, FinalTime, InitialGuess, OcpBounds, OcpModel,
     OptimalControlProblem, Phase, Scaling, SolveOptions, Transcription, TranscriptionOptions,
 };
-use ascent_sqp::SqpStatus;
+use ascent_sqp::{Nlp, SqpStatus};
 
 mod common;
 
@@ -126,13 +126,25 @@ fn phase(name: &str, intervals: usize, guess: f64, linked: [bool; 3]) -> Phase {
         control: Bounds::free(2),
         path: Bounds::new(&[f64::NEG_INFINITY], &[1.0]),
         linked: linked.to_vec(),
+        controls: None,
+        integrator: None,
     }
 }
 
 fn phased_transcription(
     controls: ControlParameterization,
     path_at_substeps: bool,
+    own: [Own; 3],
 ) -> Transcription<'static, Phased> {
+    let mut phases = vec![
+        phase("first", 2, 0.6, [true, true, true]),
+        phase("second", 3, 0.5, [true, false, true]),
+        phase("third", 2, 0.4, [true, true, true]),
+    ];
+    for (phase, (controls, integrator)) in phases.iter_mut().zip(own) {
+        phase.controls = controls;
+        phase.integrator = integrator;
+    }
     Transcription::with_phases(
         &Phased,
         OcpBounds {
@@ -163,11 +175,7 @@ fn phased_transcription(
             path_at_substeps,
             ..Default::default()
         },
-        vec![
-            phase("first", 2, 0.6, [true, true, true]),
-            phase("second", 3, 0.5, [true, false, true]),
-            phase("third", 2, 0.4, [true, true, true]),
-        ],
+        phases,
     )
     .unwrap()
 }
@@ -175,18 +183,22 @@ fn phased_transcription(
 /// Gradient, Jacobian and Lagrangian Hessian of the phased transcription against central
 /// differences of its own values and gradients (with `path_at_substeps`, the path rows at
 /// the 3 interior RK4 step ends of every interval too).
-fn check_derivatives(controls: ControlParameterization, path_at_substeps: bool) {
-    let mut t = phased_transcription(controls, path_at_substeps);
+fn check_derivatives(controls: ControlParameterization, path_at_substeps: bool, own: [Own; 3]) {
+    let mut t = phased_transcription(controls, path_at_substeps, own);
     let st = t.structure();
     let n = st.variables;
     let m = st.constraints();
     // 7 shooting intervals and 2 links, each 3 continuity and 2 + 3 chain rows; path rows
     // at the nodes with controls; 3 sub-step rows per interval (links included, free);
     // 1 boundary row; 3 duration rows
-    let path_nodes = match controls {
-        ControlParameterization::PiecewiseConstant => 7,
-        ControlParameterization::PiecewiseLinear => 10,
-    };
+    let path_nodes: usize = [2, 3, 2]
+        .iter()
+        .zip(own)
+        .map(|(n, (c, _))| match c.unwrap_or(controls) {
+            ControlParameterization::PiecewiseConstant => *n,
+            ControlParameterization::PiecewiseLinear => n + 1,
+        })
+        .sum();
     let substep_rows = if path_at_substeps { 9 * 3 } else { 0 };
     assert_eq!(m, 9 * (3 + 5) + path_nodes + substep_rows + 1 + 3);
     let x: Vec<f64> = (0..n)
@@ -235,19 +247,89 @@ fn check_derivatives(controls: ControlParameterization, path_at_substeps: bool) 
 
 #[test]
 fn phased_derivatives_match_central_differences_piecewise_constant() {
-    check_derivatives(ControlParameterization::PiecewiseConstant, false);
+    check_derivatives(
+        ControlParameterization::PiecewiseConstant,
+        false,
+        [(None, None); 3],
+    );
 }
 
 #[test]
 fn phased_derivatives_match_central_differences_piecewise_linear() {
-    check_derivatives(ControlParameterization::PiecewiseLinear, false);
+    check_derivatives(
+        ControlParameterization::PiecewiseLinear,
+        false,
+        [(None, None); 3],
+    );
 }
 
 #[test]
 fn phased_derivatives_with_path_at_substeps_match_central_differences() {
-    check_derivatives(ControlParameterization::PiecewiseConstant, true);
-    check_derivatives(ControlParameterization::PiecewiseLinear, true);
+    check_derivatives(
+        ControlParameterization::PiecewiseConstant,
+        true,
+        [(None, None); 3],
+    );
+    check_derivatives(
+        ControlParameterization::PiecewiseLinear,
+        true,
+        [(None, None); 3],
+    );
 }
+
+/// Phases on integrators of their own (RK4 with 1 and with 7 steps besides the default 4):
+/// the derivatives of each interval follow its phase's steps.
+#[test]
+fn phased_derivatives_with_phase_integrators_match_central_differences() {
+    let rk4 = |steps| Some(Method::Rk4 { steps });
+    for controls in [
+        ControlParameterization::PiecewiseConstant,
+        ControlParameterization::PiecewiseLinear,
+    ] {
+        check_derivatives(
+            controls,
+            false,
+            [(None, rk4(1)), (None, None), (None, rk4(7))],
+        );
+    }
+    // and the values do: the first phase on 1 step ends elsewhere than on 4, the others
+    // (rows from interval 3, the second phase's first, on) where they did
+    let pc = ControlParameterization::PiecewiseConstant;
+    let rows = [None, rk4(1)].map(|first| {
+        let mut t = phased_transcription(pc, false, [(None, first), (None, None), (None, None)]);
+        let st = t.structure();
+        let x = vec![0.3; st.variables];
+        let mut c = vec![0.0; st.constraints()];
+        t.constraints(&x, &mut c).unwrap();
+        c
+    });
+    assert_ne!(rows[0][..3], rows[1][..3]);
+    assert_eq!(rows[0][8 * 3..], rows[1][8 * 3..]);
+}
+
+/// Phases on control parameterizations of their own (constant, linear, constant and the
+/// reverse), with one on its own RK4 steps.
+#[test]
+fn phased_derivatives_with_mixed_control_parameterizations_match_central_differences() {
+    let (pc, pl) = (
+        ControlParameterization::PiecewiseConstant,
+        ControlParameterization::PiecewiseLinear,
+    );
+    check_derivatives(pc, false, [(None, None), (Some(pl), None), (None, None)]);
+    check_derivatives(
+        pl,
+        false,
+        [
+            (Some(pc), None),
+            (None, Some(Method::Rk4 { steps: 2 })),
+            (Some(pc), None),
+        ],
+    );
+    check_derivatives(pc, true, [(Some(pl), None), (None, None), (Some(pl), None)]);
+}
+
+/// A phase's own control parameterization and integrator (`None`: the transcription's).
+type Own = (Option<ControlParameterization>, Option<Method>);
 
 /// The double integrator `x' = v, v' = u` with a speed jump `v+ = v- + jump` between an
 /// accelerating phase (`0 <= u <= 1`) and a braking one (`-1 <= u <= 0`).
@@ -302,6 +384,8 @@ fn bang_bang(jump: f64, linked: [bool; 2], min_duration: f64, fixed: bool) -> (f
         control: Bounds::new(&[lower], &[upper]),
         path: Bounds::free(0),
         linked: linked.to_vec(),
+        controls: None,
+        integrator: None,
     };
     let problem = OptimalControlProblem {
         model: DoubleIntegrator { jump },

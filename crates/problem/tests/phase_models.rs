@@ -5,6 +5,8 @@
 //! trajectory; each phase evaluates its own model's rates. Bad input names the field and
 //! the fix.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use ascent_problem::{compile_problem, parse_problem_file, CompiledProblem, InputError};
@@ -30,15 +32,7 @@ fn compile(file: &Value) -> Result<CompiledProblem, InputError> {
 }
 
 fn solve_converged(file: &Value) -> OcpSolution {
-    let compiled = compile(file).unwrap();
-    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
-    assert_eq!(
-        solution.status,
-        SqpStatus::Converged,
-        "{}",
-        solution.message
-    );
-    solution
+    common::solve_converged(&compile(file).unwrap())
 }
 
 /// Every rate 0: the expressions of a phase that holds the vehicle's state.

@@ -2,6 +2,8 @@
 //! bang-bang problem with a state jump and a phase-only path constraint, and every kind of
 //! bad phase input gives one error naming the field and the fix.
 
+mod common;
+
 use std::path::Path;
 
 use ascent_problem::{compile_problem, parse_problem_file, CompiledProblem, InputError};
@@ -48,15 +50,7 @@ fn compile(text: &str) -> Result<CompiledProblem, InputError> {
 
 /// Compiles and solves `text`, which must end Converged.
 fn solve_converged(text: &str) -> OcpSolution {
-    let compiled = compile(text).unwrap();
-    let solution = solve(&compiled.problem, &compiled.guess, &compiled.options, None).unwrap();
-    assert_eq!(
-        solution.status,
-        SqpStatus::Converged,
-        "{}",
-        solution.message
-    );
-    solution
+    common::solve_converged(&compile(text).unwrap())
 }
 
 /// With acceleration a, then braking at 1 after losing `loss` of speed:

@@ -82,7 +82,17 @@ pub fn run(path: &Path) -> u8 {
         "  transcription: {}",
         t.describe_with_phases(&p.problem.phases)
     );
+    // which model each phase runs on, when they are not all user models
+    let on_vehicle: Vec<bool> = (p.problem.model.phases.iter())
+        .map(|m| m.vehicle.is_some())
+        .collect();
+    let models_differ = on_vehicle.contains(&true);
     for (j, phase) in p.problem.phases.iter().enumerate() {
+        let model = match on_vehicle.get(j) {
+            Some(true) if models_differ => "on the built-in vehicle, ",
+            Some(false) if models_differ => "on its user-model dynamics, ",
+            _ => "",
+        };
         let duration = match phase.duration {
             FinalTime::Fixed(d) => format!("fixed {d}"),
             FinalTime::Free {
@@ -103,7 +113,7 @@ pub fn run(path: &Path) -> u8 {
             format!("; free at the link: {}", free.join(", "))
         };
         outln!(
-            "  phase {j} '{}': {} intervals, duration {duration}{link}",
+            "  phase {j} '{}': {model}{} intervals, duration {duration}{link}",
             phase.name,
             phase.intervals
         );

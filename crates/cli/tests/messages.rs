@@ -89,3 +89,41 @@ fn a_problem_file_with_a_byte_order_mark_solves() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// `check` on phases of different models names each phase's model and its own integrator.
+#[test]
+fn check_names_each_phase_s_model_and_integrator() {
+    let example = repo("problems/examples/ssto-scramjet-rocket.json");
+    let text = std::fs::read_to_string(&example).unwrap();
+    let d = scratch("phase-models");
+    let file = d.join("rocket.json");
+    // the burn on RK4 with 2 steps
+    std::fs::write(
+        &file,
+        text.replacen(
+            "\"name\": \"burn\",",
+            "\"name\": \"burn\", \"transcription\": {\"steps\": 2},",
+            1,
+        )
+        .replace(
+            "../vehicles/",
+            &format!("{}/", repo("problems/vehicles").display()),
+        ),
+    )
+    .unwrap();
+    let o = ascent(&["check", file.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for line in [
+        "phase 0 'scramjet': on the built-in vehicle, 50 intervals",
+        "phase 1 'coast': on its user-model dynamics, 20 intervals",
+        "burn: 10 intervals, RK4 with 2 steps per interval",
+    ] {
+        assert!(stdout.contains(line), "'{line}' not in:\n{stdout}");
+    }
+}

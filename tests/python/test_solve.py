@@ -24,6 +24,8 @@ GODDARD_HEIGHT = 1.01283
         ("problems/benchmarks/brachistochrone.json", {"intervals": 30, "max_iterations": 50}),
         ("problems/examples/static-parameter.json", {}),
         ("problems/benchmarks/goddard-three-phase.json", {}),
+        # phases on two models: the built-in vehicle, then user-model coast and burn
+        ("problems/examples/ssto-scramjet-rocket.json", {}),
     ],
 )
 def test_a_python_solve_writes_the_cli_result_bit_for_bit(root, ascent_bin, tmp_path, problem, args):

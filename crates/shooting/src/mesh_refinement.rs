@@ -418,6 +418,13 @@ impl<M: OcpModel> Transcription<'_, M> {
         left + right
     }
 
+    /// [`Self::node_weight`] of node k's control and path rows: its own interval for
+    /// piecewise-constant controls in its phase, else the half-intervals around it.
+    fn control_node_weight(&self, k: usize) -> f64 {
+        let constant = self.layout.controls(k) == ControlParameterization::PiecewiseConstant;
+        self.node_weight(k, constant)
+    }
+
     /// The multiplier profile of the scaled NLP multipliers `constraints` and `bounds` of a
     /// solution on this grid.
     pub(crate) fn multiplier_profile(
@@ -451,10 +458,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 .iter()
                 .enumerate()
                 .map(|(i, &k)| {
-                    let w = self.node_weight(
-                        k,
-                        l.controls(k) == ControlParameterization::PiecewiseConstant,
-                    );
+                    let w = self.control_node_weight(k);
                     l.path_rows(i).map(|r| row(r) / w).collect()
                 })
                 .collect(),
@@ -476,10 +480,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             control: control_nodes
                 .iter()
                 .map(|&k| {
-                    let w = self.node_weight(
-                        k,
-                        l.controls(k) == ControlParameterization::PiecewiseConstant,
-                    );
+                    let w = self.control_node_weight(k);
                     l.control(k).map(|v| var(v) / w).collect()
                 })
                 .collect(),
@@ -509,10 +510,7 @@ impl<M: OcpModel> Transcription<'_, M> {
             }
         }
         for (i, &k) in l.path_nodes().iter().enumerate() {
-            let w = self.node_weight(
-                k,
-                l.controls(k) == ControlParameterization::PiecewiseConstant,
-            );
+            let w = self.control_node_weight(k);
             for (r, v) in l
                 .path_rows(i)
                 .zip(profile_at(&p.path_tau, &p.path, coordinate[k]))
@@ -543,10 +541,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 b[v] = x * self.variable_scale[v];
             }
             if l.has_control(k) {
-                let w = self.node_weight(
-                    k,
-                    l.controls(k) == ControlParameterization::PiecewiseConstant,
-                );
+                let w = self.control_node_weight(k);
                 for (v, x) in l.control(k).zip(profile_at(&p.control_tau, &p.control, at)) {
                     b[v] = x * w * self.variable_scale[v];
                 }

@@ -113,7 +113,7 @@ fn inconsistent_first_qp_converges_through_elastic_mode() {
     }
 }
 
-/// Wraps an NLP and makes one of its functions fail.
+/// Wraps an NLP, makes one of its functions fail and records where it was evaluated.
 struct Failing {
     inner: DenseAdNlp,
     /// Gradient calls that succeed before the gradient returns NaN (None: never).
@@ -122,6 +122,8 @@ struct Failing {
     objective_nan: bool,
     gradient_calls: usize,
     last_gradient_x: Vec<f64>,
+    /// The largest x0 at which the constraints were evaluated (every trial point).
+    largest_x0: f64,
 }
 
 impl Nlp for Failing {
@@ -144,6 +146,7 @@ impl Nlp for Failing {
         Ok(())
     }
     fn constraints(&mut self, x: &[f64], c: &mut [f64]) -> Result<(), EvalError> {
+        self.largest_x0 = self.largest_x0.max(x[0]);
         self.inner.constraints(x, c)
     }
     fn jacobian_values(&mut self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
@@ -176,6 +179,7 @@ fn hs71_failing(
         objective_nan,
         gradient_calls: 0,
         last_gradient_x: Vec::new(),
+        largest_x0: f64::NEG_INFINITY,
     };
     (nlp, structure, p.x0)
 }
@@ -412,44 +416,16 @@ fn hard_row_problem<D: DualNum<Primitive = f64> + Copy>(x: &[D]) -> (D, Vec<D>) 
     ((x[0] - 3.0).powi(2), vec![x[0].powi(2), x[0] * 0.01])
 }
 
-/// Records the largest x0 at which the constraints were evaluated (every trial point).
-struct Recording {
-    inner: DenseAdNlp,
-    largest: f64,
-}
-
-impl Nlp for Recording {
-    fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
-        self.inner.objective(x)
-    }
-    fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, g)
-    }
-    fn constraints(&mut self, x: &[f64], c: &mut [f64]) -> Result<(), EvalError> {
-        self.largest = self.largest.max(x[0]);
-        self.inner.constraints(x, c)
-    }
-    fn jacobian_values(&mut self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.jacobian_values(x, v)
-    }
-    fn lagrangian_hessian_values(
-        &mut self,
-        x: &[f64],
-        objective_factor: f64,
-        multipliers: &[f64],
-        values: &mut [f64],
-    ) -> Result<(), EvalError> {
-        self.inner
-            .lagrangian_hessian_values(x, objective_factor, multipliers, values)
-    }
-}
-
 #[test]
 fn hard_rows_hold_at_every_trial_point_of_elastic_steps() {
     for hard in [false, true] {
-        let mut nlp = Recording {
+        let mut nlp = Failing {
             inner: DenseAdNlp::new(1, 2, hard_row_problem::<HyperDual64>),
-            largest: f64::NEG_INFINITY,
+            gradient_calls_before_nan: None,
+            objective_nan: false,
+            gradient_calls: 0,
+            last_gradient_x: Vec::new(),
+            largest_x0: f64::NEG_INFINITY,
         };
         let mut structure = nlp.inner.structure(
             vec![f64::NEG_INFINITY],
@@ -467,10 +443,14 @@ fn hard_rows_hold_at_every_trial_point_of_elastic_steps() {
         assert_eq!(r.status, SqpStatus::Converged, "hard {hard}: {}", r.message);
         assert!((r.x[0] - 1.0).abs() < 1e-8, "hard {hard}: x = {:?}", r.x);
         if hard {
-            assert!(nlp.largest <= 2.0 + 1e-12, "x0 reached {}", nlp.largest);
+            assert!(
+                nlp.largest_x0 <= 2.0 + 1e-12,
+                "x0 reached {}",
+                nlp.largest_x0
+            );
         } else {
             // the relaxed row lets the first elastic step past x0 = 2
-            assert!(nlp.largest > 2.0, "x0 stayed below {}", nlp.largest);
+            assert!(nlp.largest_x0 > 2.0, "x0 stayed below {}", nlp.largest_x0);
         }
     }
     // a hard row must be a constraint

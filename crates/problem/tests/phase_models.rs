@@ -145,11 +145,7 @@ fn a_hold_phase_on_another_model_keeps_the_one_phase_optimum() {
 }
 
 fn expect(file: Value, path: &str, needles: &[&str]) {
-    let e = compile(&file).expect_err("bad input must fail");
-    assert_eq!(e.path, path, "{e}");
-    for n in needles {
-        assert!(e.message.contains(n), "'{n}' not in: {e}");
-    }
+    common::expect_field_error(compile(&file), path, needles);
 }
 
 #[test]

@@ -118,11 +118,7 @@ fn a_two_phase_file_reaches_the_analytic_minimum_time_with_its_constants_and_jum
 /// `path` whose message contains every `needle`.
 fn expect(from: &str, to: &str, path: &str, needles: &[&str]) {
     assert!(TWO_PHASE.contains(from), "'{from}' not in the file");
-    let e = compile(&TWO_PHASE.replacen(from, to, 1)).expect_err("bad input must fail");
-    assert_eq!(e.path, path, "{e}");
-    for n in needles {
-        assert!(e.message.contains(n), "'{n}' not in: {e}");
-    }
+    common::expect_field_error(compile(&TWO_PHASE.replacen(from, to, 1)), path, needles);
 }
 
 #[test]

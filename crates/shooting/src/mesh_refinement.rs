@@ -567,9 +567,6 @@ pub(crate) fn solve_refined<M: OcpModel>(
     refinement.validate()?;
     let mut transcription_options = options.transcription.clone();
     let mut phases = problem.phases.clone();
-    let phase_controls: Vec<ControlParameterization> = (phases.iter())
-        .map(|p| p.controls.unwrap_or(transcription_options.controls))
-        .collect();
     let mut meshes: Vec<MeshRecord> = Vec::new();
     let mut start: Option<(NodeValues, MultiplierProfile)> = None;
     loop {
@@ -632,7 +629,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
                 )
                 .map(|(grid, split, merged)| (vec![grid], split, merged))
             } else {
-                next_phase_grids(&solution, &phase_controls, refinement)
+                next_phase_grids(&solution, &transcription.layout.phase_controls, refinement)
             }
         } else {
             None

@@ -1,6 +1,6 @@
 //! Shared by the problem crate's tests.
 
-use ascent_problem::CompiledProblem;
+use ascent_problem::{CompiledProblem, InputError};
 use ascent_shooting::{solve, OcpSolution};
 use ascent_sqp::SqpStatus;
 
@@ -14,4 +14,15 @@ pub fn solve_converged(compiled: &CompiledProblem) -> OcpSolution {
         solution.message
     );
     solution
+}
+
+/// Asserts that `result` is an input error at `path` whose message contains every `needle`.
+pub fn expect_field_error<T>(result: Result<T, InputError>, path: &str, needles: &[&str]) {
+    let Err(e) = result else {
+        panic!("bad input must fail (expected an error at {path})");
+    };
+    assert_eq!(e.path, path, "{e}");
+    for n in needles {
+        assert!(e.message.contains(n), "'{n}' not in: {e}");
+    }
 }

@@ -268,8 +268,11 @@ fn refinement_refines_every_phase() {
     let o = ascent_solve(&given, &again_out, &[]);
     expect_success(&o);
     let again = number(&read(&again_out)["objective"]);
+    // the same NLP, solved from another start: each solve stops within the KKT tolerances
+    // (violation 1e-8), which leaves the objectives up to about 1e-7 apart (measured 1.7e-7
+    // with one solve stopping at a violation of 9.3e-9), far below the 1e-6 of the refinement
     assert!(
-        (again - objective).abs() / objective < 1e-9,
+        (again - objective).abs() / objective < 1e-6,
         "{again} against {objective}"
     );
 }

@@ -45,12 +45,12 @@ const CASES: &[Case] = &[
     Case { name: "goddard-three-phase", iterations: 16, published: 1.01283, published_tolerance: 2e-5 },
     // Betts Example 6.15, four phases with mass drops (validation/reference/delta-iii-launch.md);
     // 7.3e-5 at 15/15/20/50 intervals, 1.8e-5 at twice as many (IPOPT 124)
-    Case { name: "delta-iii-launch", iterations: 63, published: 7529.712, published_tolerance: 1e-4 },
+    Case { name: "delta-iii-launch", iterations: 60, published: 7529.712, published_tolerance: 1e-4 },
     // COPS 3.0; 7.9e-6 at N = 50, linear controls (IPOPT 348); its constant-slope guess makes
     // the linearized end conditions inconsistent: the elastic step's true violation decides
     Case { name: "hanging-chain", iterations: 53, published: 5.06852, published_tolerance: 2e-5 },
     // COPS 3.0; 3.5e-6 (IPOPT 19)
-    Case { name: "hang-glider", iterations: 47, published: 1248.03, published_tolerance: 1e-5 },
+    Case { name: "hang-glider", iterations: 41, published: 1248.03, published_tolerance: 1e-5 },
     // Rao & Mease / PSOPT; 2.9e-4 (IPOPT 10)
     Case { name: "hypersensitive", iterations: 10, published: 1.3308, published_tolerance: 5e-4 },
     // COPS 3.0 (19 copies of the model, 3 static parameters); 7.8e-6 (IPOPT 9)
@@ -70,11 +70,11 @@ const CASES: &[Case] = &[
     // COPS 3.0; 2.6e-4 at N = 50 (IPOPT 21)
     Case { name: "robot-arm", iterations: 10, published: 9.14101, published_tolerance: 5e-4 },
     // Betts Example 6.2 (q <= 70 BTU/ft^2/s at the nodes); 2.2e-3 (IPOPT 33)
-    Case { name: "shuttle-reentry-heating", iterations: 21, published: 0.534516, published_tolerance: 5e-3 },
+    Case { name: "shuttle-reentry-heating", iterations: 12, published: 0.534516, published_tolerance: 5e-3 },
     // Betts Example 6.1; 5.2e-5 (IPOPT 27)
-    Case { name: "shuttle-reentry", iterations: 25, published: 0.595876, published_tolerance: 2e-4 },
+    Case { name: "shuttle-reentry", iterations: 11, published: 0.595876, published_tolerance: 2e-4 },
     // Ledzewicz & Schaettler, GPOPS-II; 5.1e-5 (IPOPT 19)
-    Case { name: "tumor-anti-angiogenesis", iterations: 30, published: 7571.6712, published_tolerance: 2e-4 },
+    Case { name: "tumor-anti-angiogenesis", iterations: 15, published: 7571.6712, published_tolerance: 2e-4 },
     // PROPT Case Study 6.1; 5.9e-5 (IPOPT 14)
     Case { name: "van-der-pol", iterations: 4, published: 2.867259538, published_tolerance: 2e-4 },
 ];
@@ -164,16 +164,52 @@ fn every_suite_problem_converges_on_the_defaults_to_its_same_nlp_optimum() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// Newton's local convergence on free-final-time problems: the final-time copy of the first
+/// node is a free direction of the stage-wise convexification's initial stage, so the QP is
+/// the exact-Hessian QP only if that direction keeps its exact curvature. Over the last three
+/// iterates (whole steps) the stationarity must fall superlinearly, each at most the previous
+/// one to the power 1.5 or to the rounding level 1e-10 (with the curvature clipped there
+/// hang glider's fell by a constant factor of about 7 per iteration, 3.7e-5, 5.2e-6, 7.4e-7:
+/// linear convergence).
+#[test]
+fn free_final_time_problems_end_with_superlinear_convergence() {
+    for name in ["hang-glider", "shuttle-reentry", "min-time-to-climb"] {
+        let file = format!("problems/benchmarks/{name}.json");
+        let (code, r) = solve(&file, &format!("order-{name}"));
+        assert_eq!(code, Some(0), "{name}");
+        let history = r["history"].as_array().unwrap();
+        let tail: Vec<f64> = history[history.len() - 3..]
+            .iter()
+            .map(|h| {
+                assert_eq!(
+                    h["step_length"], 1.0,
+                    "{name}: a shortened step in the tail"
+                );
+                h["stationarity"].as_f64().unwrap()
+            })
+            .collect();
+        for w in tail.windows(2) {
+            assert!(
+                w[1] <= w[0].powf(1.5).max(1e-10),
+                "{name}: stationarity {:.2e} -> {:.2e} is not superlinear ({tail:?})",
+                w[0],
+                w[1]
+            );
+        }
+    }
+}
+
 /// Both SSTO problems (the built-in, calibrated vehicle) on the defaults: Converged, to 1e-7,
-/// at a local optimum of the identical NLP confirmed by CasADi + IPOPT (`tol = 1e-12`, adaptive
-/// barrier update, started from ascent's solution; validation/reference/same-nlp-optima-ssto.json),
-/// in the pinned SQP iterations (IPOPT on its defaults from the file's guess: 52 and 48; on the
-/// minimum-fuel NLP it reaches another local optimum, 111,183.27 lb against 111,163.60 lb).
+/// at the local optimum of the identical NLP that CasADi + IPOPT finds
+/// (validation/reference/same-nlp-optima-ssto.json: minimum time confirmed by IPOPT at
+/// `tol = 1e-12` started from ascent's solution; minimum fuel IPOPT on its defaults from the
+/// file's guess, ascent's point a strict local minimum by the peer's second-order check), in
+/// the pinned SQP iterations (IPOPT on its defaults from the file's guess: 52 and 48).
 #[test]
 fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
     let path = root().join("validation/reference/same-nlp-optima-ssto.json");
     let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    for (name, iterations) in [("ssto-min-fuel", 70), ("ssto-min-time", 28)] {
+    for (name, iterations) in [("ssto-min-fuel", 98), ("ssto-min-time", 28)] {
         let file = format!("problems/{name}.json");
         let entry = optimum_entry(&reference, &file);
         let optimum = entry["objective"].as_f64().unwrap();
@@ -189,12 +225,13 @@ fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
         assert_eq!(r["iterations"], iterations, "{name}");
         if name == "ssto-min-fuel" {
             // the final time is not the objective: the fuel is flat in it near the optimum,
-            // so it agrees to the measured 9.3e-7 (the objectives to 9.0e-8)
+            // and IPOPT stops at its default tolerance, so it agrees to the measured 3.6e-6
+            // (the objectives to 1.6e-8)
             let tf = r["final_time"].as_f64().unwrap();
             let reference = entry["final_time"].as_f64().unwrap();
             let distance = (tf - reference).abs() / reference;
             assert!(
-                distance <= 2e-6,
+                distance <= 1e-5,
                 "{name}: final time {tf} s is {distance:.1e} from {reference} s"
             );
         }
@@ -202,14 +239,22 @@ fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
 }
 
 /// The minimum-fuel SSTO with an engine-off zoom phase (problems/ssto-min-fuel-zoom.json):
-/// the optimizer shortens the zoom to nothing, so the two-phase optimum is the one-phase
-/// problem's same-NLP optimum (validation/reference/same-nlp-optima-ssto.json, confirmed by
-/// IPOPT), reached through a different NLP (two phases, 60 intervals, free switch).
+/// the optimizer shortens the zoom to nothing, so the two-phase solution is a one-phase
+/// trajectory, at a local optimum of the one-phase NLP confirmed by IPOPT: not the one the
+/// one-phase file reaches from its guess (111,183.27 lb) but the other one, 111,163.61 lb
+/// (`other_local_optima` in validation/reference/same-nlp-optima-ssto.json), reached through a
+/// different NLP (two phases, 60 intervals, free switch).
 #[test]
 fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optimum() {
     let path = root().join("validation/reference/same-nlp-optima-ssto.json");
     let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let one_phase = optimum_entry(&reference, "problems/ssto-min-fuel.json")["objective"]
+    let other = &reference["other_local_optima"];
+    let one_phase = other
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["file"] == "problems/ssto-min-fuel.json")
+        .expect("the other confirmed local optimum of the minimum-fuel NLP")["objective"]
         .as_f64()
         .unwrap();
     let (code, r) = solve("problems/ssto-min-fuel-zoom.json", "ssto-zoom");
@@ -219,14 +264,14 @@ fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optim
     let distance = (objective - one_phase).abs() / one_phase;
     assert!(
         distance <= SAME_NLP_TOLERANCE,
-        "{objective} lb is {distance:.1e} from the one-phase optimum {one_phase} lb"
+        "{objective} lb is {distance:.1e} from the one-phase local optimum {one_phase} lb"
     );
     let phases = r["phases"].as_array().unwrap();
     assert_eq!(phases.len(), 2);
     assert_eq!(phases[1]["name"], "zoom");
     let zoom = phases[1]["duration"].as_f64().unwrap();
     assert!(zoom.abs() < 1e-6, "the zoom lasts {zoom} s");
-    assert_eq!(r["iterations"], 61);
+    assert_eq!(r["iterations"], 86);
 }
 
 /// The entry of `file` in a same-NLP reference file.

@@ -26,8 +26,10 @@
 //! and `recover_multipliers` adds `P_{k+1} (dx_{k+1} - b_k)` to the multipliers of the rows
 //! continuing stage k + 1, which gives the exact QP's multipliers (docs/shooting.md). States fixed by equal bounds (terminal conditions) get extra curvature, which
 //! leaves the QP solution unchanged but lets the recursion see that directions violating
-//! them are not free. Stage 0 keeps the PSD part of `P_0` (it only acts on the initial-state
-//! directions, fixed in most problems).
+//! them are not free. `P_0` goes back onto stage 0's states: exactly on their free directions
+//! (a free initial state, the final-time and parameter copies), as its PSD part on the
+//! directions the QP cannot move in (fixed states); negative curvature on a free direction is
+//! raised to 0 and reported as a modification.
 //!
 //! Piecewise-linear controls: interval k depends on `q_k` and `q_{k+1}`, so the stage state is
 //! `x_k = (s_k, q_k, T_k)` and the stage control `u_k = q_{k+1}`, with the copy
@@ -364,6 +366,17 @@ impl StagewiseConvexification {
         m
     }
 
+    /// Unit rows (one per fixed state, over stage k's states) on the states fixed by equal
+    /// bounds.
+    fn fixed_rows(&self, k: usize) -> DMatrix<f64> {
+        let st = &self.stages[k];
+        let mut rows = DMatrix::zeros(st.fixed.len(), st.states.len());
+        for (r, &i) in st.fixed.iter().enumerate() {
+            rows[(r, i)] = 1.0;
+        }
+        rows
+    }
+
     /// The Hessian entries stage k owns, as a symmetric matrix in stage order.
     fn raw_stage_matrix(&self, k: usize, h: &[f64]) -> DMatrix<f64> {
         let n = self.stage_len(k);
@@ -470,7 +483,7 @@ impl StagewiseConvexification {
             // a stage without controls (the last node of a phase before a link): all of
             // its curvature goes on to the previous stage
             let pk = 0.5 * (&hbar + hbar.transpose());
-            return (less_cost_to_go(k, hbar, &pk), pk);
+            return (less_cost_to_go(hbar, &pk), pk);
         }
         let r = hbar.view((ns, ns), (nu, nu)).into_owned();
         let r_eigen = SymmetricEigen::new(0.5 * (&r + r.transpose()));
@@ -498,7 +511,7 @@ impl StagewiseConvexification {
         pk = 0.5 * (&pk + pk.transpose());
         let mut stage = hbar;
         stage.view_mut((ns, ns), (nu, nu)).copy_from(&r_used);
-        (less_cost_to_go(k, stage, &pk), pk)
+        (less_cost_to_go(stage, &pk), pk)
     }
 }
 
@@ -538,7 +551,7 @@ impl StagewiseConvexification {
         pk = DMatrix::from_fn(ns, ns, |i, j| 0.5 * (pk[(i, j)] + pk[(j, i)]));
         let mut stage = hbar;
         stage[(ns, ns)] = eigenvalue;
-        (less_cost_to_go(k, stage, &pk), pk)
+        (less_cost_to_go(stage, &pk), pk)
     }
 }
 
@@ -566,18 +579,80 @@ fn regularized_stage(
     (stage, DMatrix::zeros(ns, ns))
 }
 
-/// Stage k's matrix with the cost-to-go `pk` taken off its state block (stage 0 keeps the
-/// PSD part of `pk`: it acts on the initial-state directions only).
-fn less_cost_to_go(k: usize, mut stage: DMatrix<f64>, pk: &DMatrix<f64>) -> DMatrix<f64> {
+/// Stage k's matrix with the cost-to-go `pk` taken off its state block.
+fn less_cost_to_go(mut stage: DMatrix<f64>, pk: &DMatrix<f64>) -> DMatrix<f64> {
     let ns = pk.nrows();
     let mut top = stage.view_mut((0, 0), (ns, ns));
     top -= pk;
-    if k == 0 {
-        let (psd, _) = modify_eigenvalues(pk, 0.0, |l, f| l.max(f));
-        let mut top = stage.view_mut((0, 0), (ns, ns));
-        top += &psd;
-    }
     stage
+}
+
+/// The part of the cost-to-go `p0` of stage 0 that goes back onto stage 0's states, where
+/// nothing is left to move it to. `held` (orthonormal rows on the stage-0 states) spans the
+/// directions the QP cannot move in (states fixed by equal bounds; with the carried
+/// recursion, every row left on the states); the others are free (a free initial state, the
+/// final-time and parameter copies). In the basis `[Z Y]` of free and held directions `p0`
+/// is `[A B; B' D]`. The free block `A` is kept exactly but for its negative eigenvalues
+/// (the QP is not convex there), raised to 0; one below `-tolerance` is reported as a
+/// modified block, since the QP is then no longer the exact-Hessian one. The coupling `B` is kept where it
+/// lies in the range of `A` (elsewhere no curvature on the held directions could make the
+/// matrix PSD, and dropping it changes only the held directions' rows), and `D` is raised by
+/// the negative part of its Schur complement `D - B' A^+ B`, so the result is PSD: on the
+/// held directions, which do not move, extra curvature leaves the QP solution unchanged.
+fn initial_cost_to_go(
+    p0: &DMatrix<f64>,
+    held: &DMatrix<f64>,
+    tolerance: f64,
+    report: &mut ConvexificationReport,
+) -> DMatrix<f64> {
+    let ns = p0.nrows();
+    if ns == 0 {
+        return p0.clone();
+    }
+    let on_free = DMatrix::<f64>::identity(ns, ns) - held.transpose() * held;
+    let split = SymmetricEigen::new(0.5 * (&on_free + on_free.transpose()));
+    let columns = |free: bool| -> Vec<usize> {
+        (0..ns)
+            .filter(|&i| (split.eigenvalues[i] > 0.5) == free)
+            .collect()
+    };
+    let pick =
+        |cols: &[usize]| DMatrix::from_fn(ns, cols.len(), |r, c| split.eigenvectors[(r, cols[c])]);
+    let (z, y) = (pick(&columns(true)), pick(&columns(false)));
+    if z.ncols() == 0 {
+        // every direction held: any PSD curvature will do
+        return modify_eigenvalues(p0, 0.0, |l, f| l.max(f)).0;
+    }
+    let a = z.transpose() * p0 * &z;
+    let b = z.transpose() * p0 * &y;
+    let d = y.transpose() * p0 * &y;
+    let a_eigen = SymmetricEigen::new(0.5 * (&a + a.transpose()));
+    let lowest = a_eigen.eigenvalues.iter().copied().fold(0.0, f64::min);
+    if -lowest > tolerance {
+        report.modified_blocks += 1;
+        report.regularization = report.regularization.max(-lowest);
+    }
+    let largest = a_eigen.eigenvalues.amax().max(1.0);
+    let range: Vec<usize> = (0..a.nrows())
+        .filter(|&i| a_eigen.eigenvalues[i] > 1e-10 * largest)
+        .collect();
+    let v = DMatrix::from_fn(a.nrows(), range.len(), |r, c| {
+        a_eigen.eigenvectors[(r, range[c])]
+    });
+    let inverse = DMatrix::from_diagonal(&DVector::from_iterator(
+        range.len(),
+        range.iter().map(|&i| 1.0 / a_eigen.eigenvalues[i]),
+    ));
+    let a_kept = &a_eigen.eigenvectors
+        * DMatrix::from_diagonal(&a_eigen.eigenvalues.map(|l| l.max(0.0)))
+        * a_eigen.eigenvectors.transpose();
+    let b_kept = &v * (v.transpose() * &b);
+    let vb = v.transpose() * &b;
+    let schur = &d - vb.transpose() * &inverse * &vb;
+    let (schur_psd, _) = modify_eigenvalues(&schur, 0.0, |l, f| l.max(f));
+    let d_kept = &d + (schur_psd - &schur);
+    let zb = &z * &b_kept * y.transpose();
+    &z * a_kept * z.transpose() + &zb + zb.transpose() + &y * d_kept * y.transpose()
 }
 
 /// Replaces each eigenvalue `l` of symmetric `m` by `change(l, floor)`; returns the matrix and
@@ -612,7 +687,7 @@ impl StagewiseConvexification {
         input: &ConvexificationInput<'_>,
         hessian_values: &[f64],
         carried_floor: Option<f64>,
-    ) -> (Vec<DMatrix<f64>>, Vec<DMatrix<f64>>, ConvexificationReport) {
+    ) -> Recursion {
         let carry = carried_floor.is_some();
         let floor = carried_floor.map_or(self.floor, |f| f.max(self.floor));
         let n = self.stages.len() - 1;
@@ -644,8 +719,34 @@ impl StagewiseConvexification {
             cost_to_go[k] = std::mem::replace(&mut p, pk);
             d = dk;
         }
-        (convexified, cost_to_go, report)
+        let stage_fallbacks = report.modified_blocks;
+        if !(carry && stage_fallbacks > 0) {
+            // p = P_0; the plain recursion's held directions are the fixed states
+            let held = if carry { d } else { self.fixed_rows(0) };
+            let kept = initial_cost_to_go(&p, &held, self.floor, &mut report);
+            let ns = kept.nrows();
+            let mut top = convexified[0].view_mut((0, 0), (ns, ns));
+            top += &kept;
+        }
+        Recursion {
+            convexified,
+            cost_to_go,
+            report,
+            stage_fallbacks,
+        }
     }
+}
+
+/// What one backward recursion gives.
+struct Recursion {
+    /// The convexified stage matrices.
+    convexified: Vec<DMatrix<f64>>,
+    /// `P_{k+1}` moved onto each stage k.
+    cost_to_go: Vec<DMatrix<f64>>,
+    /// Every modification, the initial cost-to-go's included.
+    report: ConvexificationReport,
+    /// Stages that needed the fallback (the initial cost-to-go not counted).
+    stage_fallbacks: usize,
 }
 
 impl Convexification for StagewiseConvexification {
@@ -690,12 +791,19 @@ impl Convexification for StagewiseConvexification {
             self.assign_rows(input);
         }
         let plain = self.recursion(input, hessian_values, None);
-        let (convexified, cost_to_go, report) = if self.active_set_recursion
-            && plain.2.modified_blocks > 0
+        let Recursion {
+            convexified,
+            cost_to_go,
+            report,
+            ..
+        } = if self.active_set_recursion
+            && plain.report.modified_blocks > 0
             && max_violation(input) < ACTIVE_SET_VIOLATION
         {
+            // the carried recursion is used when no stage needed the fallback (it may still
+            // have raised the initial cost-to-go's free directions, and then says so)
             let carried = self.recursion(input, hessian_values, Some(ACTIVE_SET_FLOOR));
-            if carried.2.modified_blocks == 0 {
+            if carried.stage_fallbacks == 0 {
                 carried
             } else {
                 plain
@@ -779,7 +887,7 @@ mod tests {
 
     /// The one-control recursion step on numbers equals the matrix step bit for bit: stage
     /// matrix, cost-to-go and report, with R above the floor, just below it and negative,
-    /// for both fallbacks, at stage 0 (which keeps the PSD part of P_0) and later.
+    /// for both fallbacks, at stage 0 and later.
     #[test]
     fn one_control_step_equals_the_matrix_step_bit_for_bit() {
         let mut seed = 11;
@@ -996,12 +1104,26 @@ mod tests {
         DMatrix<f64>,
         ConvexificationReport,
     ) {
+        convexify_fixing(qp, &[0, 1])
+    }
+
+    /// As [`convexify_keeping_strategy`] with the variables `fixed` (fixed by equal bounds).
+    fn convexify_fixing(
+        qp: &TestQp,
+        fixed_variables: &[usize],
+    ) -> (
+        StagewiseConvexification,
+        DMatrix<f64>,
+        DMatrix<f64>,
+        ConvexificationReport,
+    ) {
         let dense = dense_hessian(qp);
         let jacobian_pattern: Vec<(usize, usize)> =
             qp.jacobian.iter().map(|&(r, v, _)| (r, v)).collect();
         let mut fixed = vec![false; qp.n];
-        fixed[0] = true;
-        fixed[1] = true;
+        for &v in fixed_variables {
+            fixed[v] = true;
+        }
         let chained = vec![Vec::new(); qp.stage_states.len()];
         let mut strategy = StagewiseConvexification::new(
             1e-8,
@@ -1037,28 +1159,118 @@ mod tests {
         g: &DVector<f64>,
         c0: &[f64],
     ) -> (DVector<f64>, DVector<f64>) {
-        let (n, m) = (qp.n, c0.len());
-        let mut kkt = DMatrix::zeros(n + m + 2, n + m + 2);
+        let (d, lambda, _) = solve_kkt_pinning(qp, h, g, c0, &[(0, 0.3), (1, -0.2)]);
+        (d, lambda)
+    }
+
+    /// As [`solve_kkt`] with the steps of the variables `pinned` fixed at the given values;
+    /// also returns the pinning rows' multipliers (the fixed variables' bound multipliers).
+    fn solve_kkt_pinning(
+        qp: &TestQp,
+        h: &DMatrix<f64>,
+        g: &DVector<f64>,
+        c0: &[f64],
+        pinned: &[(usize, f64)],
+    ) -> (DVector<f64>, DVector<f64>, DVector<f64>) {
+        let (n, m, np) = (qp.n, c0.len(), pinned.len());
+        let mut kkt = DMatrix::zeros(n + m + np, n + m + np);
         kkt.view_mut((0, 0), (n, n)).copy_from(h);
         for &(r, v, a) in &qp.jacobian {
             kkt[(n + r, v)] = a;
             kkt[(v, n + r)] = a;
         }
-        for (i, v) in [0usize, 1].into_iter().enumerate() {
+        let mut rhs = DVector::zeros(n + m + np);
+        for (i, &(v, value)) in pinned.iter().enumerate() {
             kkt[(n + m + i, v)] = 1.0;
             kkt[(v, n + m + i)] = 1.0;
+            rhs[n + m + i] = value;
         }
-        let mut rhs = DVector::zeros(n + m + 2);
         for j in 0..n {
             rhs[j] = -g[j];
         }
         for (r, c) in c0.iter().enumerate() {
             rhs[n + r] = -c;
         }
-        rhs[n + m] = 0.3;
-        rhs[n + m + 1] = -0.2;
         let x = kkt.lu().solve(&rhs).expect("KKT matrix is regular");
-        (x.rows(0, n).into(), x.rows(n, m).into())
+        (
+            x.rows(0, n).into(),
+            x.rows(n, m).into(),
+            x.rows(n + m, np).into(),
+        )
+    }
+
+    /// The test QP with the second initial state free (only s_0[0] fixed) and extra curvature
+    /// `[fixed_curvature, 3; 3, free_curvature]` on the initial states.
+    fn free_initial_state_qp(fixed_curvature: f64, free_curvature: f64) -> TestQp {
+        let mut qp = test_qp(false);
+        qp.pieces.push((
+            vec![0, 1],
+            DMatrix::from_row_slice(2, 2, &[fixed_curvature, 3.0, 3.0, free_curvature]),
+        ));
+        qp
+    }
+
+    /// A free initial state keeps its exact curvature: the cost-to-go left on stage 0 is
+    /// indefinite only along the fixed initial state, so the convexified QP (with the gradient
+    /// correction and the recovered multipliers) is the exact-Hessian QP, reported unmodified.
+    /// Raising the negative eigenvalue of the whole cost-to-go instead would also change the
+    /// coupled free direction (a step error of order 1).
+    #[test]
+    fn free_initial_state_keeps_its_exact_curvature() {
+        let qp = free_initial_state_qp(-50.0, 40.0);
+        let (strategy, exact, convex, report) = convexify_fixing(&qp, &[0]);
+        assert_eq!(report.modified_blocks, 0, "{report:?}");
+        let mut seed = 99;
+        let c0: Vec<f64> = (0..qp.continuity_rows.len() * 2)
+            .map(|_| 0.5 * noise(&mut seed))
+            .collect();
+        let g = DVector::from_fn(qp.n, |_, _| noise(&mut seed));
+        // a state fixed by equal bounds at its value does not move
+        let pinned = [(0, 0.0)];
+        let (d_exact, lambda_exact, nu_exact) = solve_kkt_pinning(&qp, &exact, &g, &c0, &pinned);
+        let mut correction = vec![0.0; qp.n];
+        strategy.gradient_correction(&c0, &mut correction);
+        let corrected = &g + DVector::from_vec(correction);
+        let (d, mut lambda, nu) = solve_kkt_pinning(&qp, &convex, &corrected, &c0, &pinned);
+        strategy.recover_multipliers(&c0, d.as_slice(), lambda.as_mut_slice());
+        let step_error = (&d - &d_exact).amax() / d_exact.amax();
+        let multiplier_error = (&lambda - &lambda_exact).amax() / lambda_exact.amax();
+        assert!(step_error < 1e-10, "step error {step_error:e}");
+        assert!(
+            multiplier_error < 1e-10,
+            "multiplier error {multiplier_error:e}"
+        );
+        // the fixed state's bound multiplier too: the coupling to the free state is kept
+        let bound_error = (&nu - &nu_exact).amax() / nu_exact.amax();
+        assert!(
+            bound_error < 1e-10,
+            "bound multiplier error {bound_error:e}"
+        );
+        let convex_min = SymmetricEigen::new(convex.clone()).eigenvalues.min();
+        assert!(
+            convex_min > -1e-9,
+            "convexified Hessian indefinite: {convex_min:e}"
+        );
+        let exact_min = SymmetricEigen::new(exact).eigenvalues.min();
+        assert!(
+            exact_min < -1.0,
+            "the exact Hessian must be indefinite: {exact_min:e}"
+        );
+    }
+
+    /// Negative curvature along a free initial state is a nonconvex QP: the strategy raises it
+    /// and reports a modified block, so the solver does not take the QP for the exact one.
+    #[test]
+    fn negative_curvature_on_a_free_initial_state_is_reported() {
+        let qp = free_initial_state_qp(50.0, -40.0);
+        let (_, _, convex, report) = convexify_fixing(&qp, &[0]);
+        assert!(report.modified_blocks >= 1, "{report:?}");
+        assert!(report.regularization > 1.0, "{report:?}");
+        let convex_min = SymmetricEigen::new(convex).eigenvalues.min();
+        assert!(
+            convex_min > -1e-9,
+            "convexified Hessian indefinite: {convex_min:e}"
+        );
     }
 
     /// With continuity residuals (c0 != 0, as before any full step), the convexified QP with

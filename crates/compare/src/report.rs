@@ -541,12 +541,17 @@ fn zoom_section(r: &mut String, z: &crate::comparison::ZoomComparison) {
     }
     let _ = writeln!(r);
     if let Some(w) = z.one_phase_final_weight_lb {
+        let relative = (s.final_weight_lb - w) / w;
+        let outcome = if relative.abs() <= 1e-6 {
+            "the two-phase optimum is the one-phase one"
+        } else {
+            "the two-phase solution is a one-phase trajectory at another local optimum than the one-phase solve from the file's guess"
+        };
         let _ = writeln!(
             r,
-            "- The optimizer shortens the engine-off zoom to {:.1} s: with this vehicle a coast costs more fuel than it saves, and the two-phase optimum is the one-phase one ({:+.1} lb, {:+.1e} relative).",
+            "- The optimizer shortens the engine-off zoom to {:.1} s: with this vehicle a coast costs more fuel than it saves, and {outcome} ({:+.1} lb, {relative:+.1e} relative).",
             z.zoom_duration_s.max(0.0),
             s.final_weight_lb - w,
-            (s.final_weight_lb - w) / w
         );
     }
     let forced = match z.paper_start_final_weight_lb {

@@ -646,8 +646,8 @@ fn initial_cost_to_go(
     let a_kept = &a_eigen.eigenvectors
         * DMatrix::from_diagonal(&a_eigen.eigenvalues.map(|l| l.max(0.0)))
         * a_eigen.eigenvectors.transpose();
-    let b_kept = &v * (v.transpose() * &b);
     let vb = v.transpose() * &b;
+    let b_kept = &v * &vb;
     let schur = &d - vb.transpose() * &inverse * &vb;
     let (schur_psd, _) = modify_eigenvalues(&schur, 0.0, |l, f| l.max(f));
     let d_kept = &d + (schur_psd - &schur);

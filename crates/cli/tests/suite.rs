@@ -248,13 +248,10 @@ fn both_ssto_problems_converge_on_the_defaults_to_their_same_nlp_optima() {
 fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optimum() {
     let path = root().join("validation/reference/same-nlp-optima-ssto.json");
     let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let other = &reference["other_local_optima"];
-    let one_phase = other
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["file"] == "problems/ssto-min-fuel.json")
-        .expect("the other confirmed local optimum of the minimum-fuel NLP")["objective"]
+    let one_phase = entry_in(
+        &reference["other_local_optima"],
+        "problems/ssto-min-fuel.json",
+    )["objective"]
         .as_f64()
         .unwrap();
     let (code, r) = solve("problems/ssto-min-fuel-zoom.json", "ssto-zoom");
@@ -276,8 +273,12 @@ fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optim
 
 /// The entry of `file` in a same-NLP reference file.
 fn optimum_entry<'a>(reference: &'a Value, file: &str) -> &'a Value {
-    reference["results"]
-        .as_array()
+    entry_in(&reference["results"], file)
+}
+
+/// The entry of `file` in a list of a reference file (`results`, `other_local_optima`).
+fn entry_in<'a>(list: &'a Value, file: &str) -> &'a Value {
+    list.as_array()
         .unwrap()
         .iter()
         .find(|r| r["file"] == file)

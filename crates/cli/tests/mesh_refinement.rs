@@ -50,11 +50,28 @@ fn number(v: &Value) -> f64 {
 
 /// `--refine 1e-6` from the file's N = 50 reaches the published optimum to 1e-5 relative
 /// (orbit raising: r(tf) = 1.5252777, Bryson & Ho; Van der Pol: 2.867259538, PROPT case
-/// study 6.1), every interval within the tolerance, the history in the result file.
+/// study 6.1; shuttle reentry: 34.1412 deg and, with the heating limit, 30.6255 deg, Betts
+/// Examples 6.1 and 6.2; Rayleigh with the mixed constraint: 44.8044, Maurer & Augustin),
+/// every interval within the tolerance, the history in the result file. The shuttle's
+/// smooth piecewise-constant controls go on piecewise linear after the first mesh (before,
+/// the refinement stopped at 2000 intervals with the heating limit 1.5e-3 above its bound
+/// between nodes); orbit raising's thrust angle wraps by 2 pi (a jump) and stays constant.
 #[test]
 fn refine_reaches_published_optima() {
     let d = scratch("published");
-    for (name, published) in [("orbit-raising", 1.5252777), ("van-der-pol", 2.867259538)] {
+    let degrees = std::f64::consts::PI / 180.0;
+    for (name, published, file_controls, controls) in [
+        ("orbit-raising", 1.5252777, "constant", "constant"),
+        ("van-der-pol", 2.867259538, "linear", "linear"),
+        ("shuttle-reentry", 34.1412 * degrees, "constant", "linear"),
+        (
+            "shuttle-reentry-heating",
+            30.6255 * degrees,
+            "constant",
+            "linear",
+        ),
+        ("rayleigh-mixed", 44.8044, "linear", "linear"),
+    ] {
         let out = d.join(format!("{name}.json"));
         let file = root().join(format!("problems/benchmarks/{name}.json"));
         let o = ascent_solve(&file, &out, &["--refine", "1e-6"]);
@@ -77,6 +94,9 @@ fn refine_reaches_published_optima() {
         let meshes = refinement["meshes"].as_array().unwrap();
         assert_eq!(meshes[0]["intervals"], 50);
         assert!(meshes.len() >= 2);
+        assert_eq!(meshes[0]["controls"][0], file_controls, "{name}");
+        assert_eq!(meshes.last().unwrap()["controls"][0], controls, "{name}");
+        assert_eq!(mesh["controls"], serde_json::json!([controls]), "{name}");
         let errors = mesh["interval_errors"].as_array().unwrap();
         let n = errors.len();
         assert_eq!(meshes.last().unwrap()["intervals"], n);
@@ -100,7 +120,7 @@ fn a_refinement_stopped_at_its_limit_exits_11_and_keeps_its_result() {
         .unwrap()
         .replace(
             "\"transcription\": { \"intervals\": 50 }",
-            "\"transcription\": { \"intervals\": 50, \"refinement\": { \"tolerance\": 1e-9, \"max_meshes\": 2 } }",
+            "\"transcription\": { \"intervals\": 50, \"refinement\": { \"tolerance\": 1e-12, \"max_meshes\": 2 } }",
         );
     assert!(text.contains("max_meshes"));
     let file = d.join("brachistochrone.json");
@@ -140,6 +160,7 @@ fn a_result_grid_is_a_problem_files_grid() {
         serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     problem["transcription"]["intervals"] = n.into();
     problem["transcription"]["grid"] = grid;
+    problem["transcription"]["controls"] = r["mesh"]["controls"][0].clone();
     problem["$schema"] = "../docs/problem.schema.json".into();
     let given = d.join("given-grid.json");
     std::fs::write(&given, serde_json::to_string(&problem).unwrap()).unwrap();
@@ -210,12 +231,33 @@ fn two_phase_brachistochrone() -> Value {
 /// (0.312480130708665 s; measured 1.3e-7 relative) with every interval within 1e-6, each
 /// mesh after the first warm-started (at most 3 SQP iterations), and each phase's final grid
 /// in the result; given back as the phases' `grid`, it is solved from the file's guess to
-/// the same optimum.
+/// the same optimum. The phases keep their piecewise-constant controls here
+/// (`linear_controls: false`); allowed to switch, both go on piecewise linear after the
+/// first mesh and meet the tolerance on the same 20 + 20 intervals, 1e-9 from sqrt(pi / g).
 #[test]
 fn refinement_refines_every_phase() {
     let d = scratch("phases");
+    let exact = (std::f64::consts::PI / 32.174f64).sqrt();
+    let switching = d.join("switching.json");
+    std::fs::write(&switching, two_phase_brachistochrone().to_string()).unwrap();
+    let out = d.join("switched.json");
+    expect_success(&ascent_solve(&switching, &out, &["--refine", "1e-6"]));
+    let r = read(&out);
+    assert_eq!(
+        r["mesh"]["controls"],
+        serde_json::json!(["linear", "linear"])
+    );
+    let meshes = r["mesh"]["refinement"]["meshes"].as_array().unwrap();
+    assert_eq!(meshes.len(), 2, "{}", r["mesh"]["refinement"]);
+    assert_eq!(meshes[1]["intervals"], 40);
+    let objective = number(&r["objective"]);
+    assert!((objective - exact).abs() / exact < 1e-9, "{objective}");
+
     let file = d.join("two-phase.json");
-    std::fs::write(&file, two_phase_brachistochrone().to_string()).unwrap();
+    let mut constant = two_phase_brachistochrone();
+    constant["transcription"]["refinement"] =
+        serde_json::json!({"tolerance": 1e-6, "linear_controls": false});
+    std::fs::write(&file, constant.to_string()).unwrap();
     let out = d.join("refined.json");
     let plots = d.join("plots");
     let o = ascent_solve(
@@ -225,7 +267,6 @@ fn refinement_refines_every_phase() {
     );
     expect_success(&o);
     let r = read(&out);
-    let exact = (std::f64::consts::PI / 32.174f64).sqrt();
     let objective = number(&r["objective"]);
     assert!(
         (objective - exact).abs() / exact < 1e-6,

@@ -202,6 +202,9 @@ pub struct RefinedMesh {
     pub time_s: f64,
     /// Largest error estimate of its intervals (dimensionless).
     pub max_error: f64,
+    /// The control parameterization on this mesh: "constant" or "linear" (mesh refinement
+    /// makes smooth piecewise-constant controls linear where that is predicted cheaper).
+    pub controls: String,
 }
 
 /// The reported solution refined to a tolerance, started from it.
@@ -341,6 +344,11 @@ fn refine(
                 f64::NAN
             },
             max_error: m.max_error,
+            controls: match m.controls.first() {
+                Some(ascent_shooting::ControlParameterization::PiecewiseLinear) => "linear",
+                _ => "constant",
+            }
+            .into(),
         })
         .collect();
     Ok(RefinedSolve {

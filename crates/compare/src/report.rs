@@ -342,7 +342,7 @@ fn refinement_section(r: &mut String, problems: &[ProblemComparison]) {
         return;
     }
     let _ = writeln!(r, "## Mesh refinement\n");
-    let _ = writeln!(r, "The comparison keeps the paper's 50 nodes. Each reported solution is also refined (docs/shooting.md, \"Error estimate and mesh refinement\"), started from its own nodes, until every interval's error estimate is at most {:e}: the state effect of the integration and of the piecewise-constant controls, and the altitude floor between nodes, over the state scales (10 ft, 1 ft/s, 1e-5 rad, 10 lb at 1e-4). The Fig. 6 and Fig. 8 analogs draw the refined solutions as thin pink lines beside the 50-node ones.\n", refined[0].2.tolerance);
+    let _ = writeln!(r, "The comparison keeps the paper's 50 nodes. Each reported solution is also refined (docs/shooting.md, \"Error estimate and mesh refinement\"), started from its own nodes, until every interval's error estimate is at most {:e}: the state effect of the integration and of the control parameterization, and the altitude floor between nodes, over the state scales (10 ft, 1 ft/s, 1e-5 rad, 10 lb at 1e-4). Where the controls are smooth and piecewise-linear controls are predicted to need fewer intervals, the refinement goes on with them (docs/shooting.md, \"The control parameterization\"). The Fig. 6 and Fig. 8 analogs draw the refined solutions as thin pink lines beside the 50-node ones.\n", refined[0].2.tolerance);
     let _ = writeln!(
         r,
         "| problem | grid | intervals | fuel (lb) | time (s) | largest error | SQP iterations |"
@@ -394,7 +394,7 @@ fn refinement_section(r: &mut String, problems: &[ProblemComparison]) {
             x.message,
             x.meshes
                 .iter()
-                .map(|m| format!("{} intervals, {} iterations, largest error {:.1e}", m.intervals, m.iterations, m.max_error))
+                .map(|m| format!("{} intervals, {} controls, {} iterations, largest error {:.1e}", m.intervals, m.controls, m.iterations, m.max_error))
                 .collect::<Vec<_>>()
                 .join("; ")
         );

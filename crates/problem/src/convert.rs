@@ -949,6 +949,7 @@ pub(crate) fn compile_one_phase(
                 tolerance: r.tolerance,
                 max_intervals: r.max_intervals,
                 max_meshes: r.max_meshes,
+                linear_controls: r.linear_controls,
             };
             if r.max_intervals < file.transcription.intervals {
                 return Err(InputError::new(

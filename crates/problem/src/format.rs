@@ -460,6 +460,14 @@ pub struct RefinementSpec {
     /// Largest number of meshes solved, the first included (default 10).
     #[serde(default = "default_max_meshes")]
     pub max_meshes: usize,
+    /// Whether a phase with piecewise-constant controls may go on with piecewise-linear
+    /// controls where that is predicted to cost less (default true).
+    #[serde(default = "default_linear_controls")]
+    pub linear_controls: bool,
+}
+
+fn default_linear_controls() -> bool {
+    true
 }
 
 fn default_max_intervals() -> usize {

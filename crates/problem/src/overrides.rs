@@ -46,6 +46,7 @@ impl SolveOverrides {
                 tolerance: t,
                 max_intervals: 2000.max(intervals),
                 max_meshes: 10,
+                linear_controls: true,
             });
             r.tolerance = t;
         }

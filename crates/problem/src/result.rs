@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
-use ascent_shooting::OcpSolution;
+use ascent_shooting::{ControlParameterization, OcpSolution};
 use serde::{Deserialize, Serialize};
 
 use crate::convert::{CompiledProblem, Sense};
@@ -195,6 +195,10 @@ pub struct MeshRow {
     pub split: usize,
     /// Pairs of neighbouring intervals merged to make the next mesh.
     pub merged: usize,
+    /// Each phase's control parameterization on this mesh, "constant" or "linear" (one
+    /// entry for one phase).
+    #[serde(default)]
+    pub controls: Vec<String>,
 }
 
 /// How a mesh refinement ended.
@@ -220,6 +224,10 @@ pub struct MeshSection {
     pub interval_errors: Vec<IntervalErrorRow>,
     /// The largest error estimate over the intervals (dimensionless).
     pub max_error: Option<f64>,
+    /// Each phase's control parameterization, "constant" or "linear" (one entry for one
+    /// phase; `transcription.controls` or `phases[j].transcription.controls` accepts it).
+    #[serde(default)]
+    pub controls: Vec<String>,
     /// With mesh refinement, its outcome and history; absent without.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refinement: Option<RefinementRow>,
@@ -481,6 +489,14 @@ impl ResultFile {
     }
 }
 
+/// The problem file's word for a control parameterization (`transcription.controls`).
+fn controls_word(c: ControlParameterization) -> &'static str {
+    match c {
+        ControlParameterization::PiecewiseConstant => "constant",
+        ControlParameterization::PiecewiseLinear => "linear",
+    }
+}
+
 fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSection {
     let user_objective = |v: f64| match problem.sense {
         Sense::Minimize => finite(v),
@@ -508,6 +524,11 @@ fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSectio
                 .map(|e| e.max())
                 .fold(0.0, f64::max),
         ),
+        controls: solution
+            .control_parameterization
+            .iter()
+            .map(|&c| controls_word(c).into())
+            .collect(),
         refinement: solution.refinement.as_ref().map(|r| RefinementRow {
             tolerance: r.tolerance,
             tolerance_met: r.tolerance_met,
@@ -527,6 +548,11 @@ fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSectio
                     max_path_violation: finite(m.max_path_violation),
                     split: m.split,
                     merged: m.merged,
+                    controls: m
+                        .controls
+                        .iter()
+                        .map(|&c| controls_word(c).into())
+                        .collect(),
                 })
                 .collect(),
         }),

@@ -82,7 +82,7 @@ fn quadratic(ts: [f64; 3], ys: [f64; 3], t: f64) -> f64 {
 
 impl<M: OcpModel> Transcription<'_, M> {
     /// The shooting intervals of interval k's phase (all intervals for one phase).
-    fn phase_intervals(&self, k: usize) -> std::ops::Range<usize> {
+    pub(crate) fn phase_intervals(&self, k: usize) -> std::ops::Range<usize> {
         let l = &self.layout;
         match l.phase_nodes.get(l.node_phase[k]) {
             Some(&(first, last)) => first..last,
@@ -94,7 +94,7 @@ impl<M: OcpModel> Transcription<'_, M> {
     /// piecewise-constant controls of interval k's phase through the interval midpoints
     /// (extrapolated linearly beyond the first and last midpoints, clipped into the control
     /// bounds).
-    fn midpoint_interpolant(&self, nodes: &NodeValues, k: usize, tau: f64) -> Vec<f64> {
+    pub(crate) fn midpoint_interpolant(&self, nodes: &NodeValues, k: usize, tau: f64) -> Vec<f64> {
         let range = self.phase_intervals(k);
         let bounds = self.node_control_bounds(k);
         let clamp = |i: usize, v: f64| v.clamp(bounds.lower[i], bounds.upper[i]);
@@ -116,6 +116,27 @@ impl<M: OcpModel> Transcription<'_, M> {
                 clamp(i, ya + (yb - ya) * w)
             })
             .collect()
+    }
+
+    /// `nodes` with the controls of every piecewise-constant phase replaced by the node
+    /// values of a piecewise-linear control: [`Self::midpoint_interpolant`] at each node.
+    pub(crate) fn linear_control_nodes(&self, nodes: &NodeValues) -> NodeValues {
+        let l = &self.layout;
+        let mut out = nodes.clone();
+        for k in 0..=l.intervals {
+            if l.controls(k) != ControlParameterization::PiecewiseConstant {
+                continue;
+            }
+            // an interval of node k's phase: its own, or the one before its phase's last node
+            let own = k.min(l.intervals - 1);
+            let interval = if self.phase_intervals(own).contains(&k) {
+                k
+            } else {
+                k - 1
+            };
+            out.controls[k] = self.midpoint_interpolant(nodes, interval, self.tau[k]);
+        }
+        out
     }
 
     /// Midpoint value of interval k of the quadratic through three neighbouring nodes (of

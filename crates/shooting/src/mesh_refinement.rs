@@ -28,6 +28,10 @@ pub struct MeshRefinement {
     pub max_intervals: usize,
     /// Largest number of meshes solved, the first included (default 10).
     pub max_meshes: usize,
+    /// Whether a phase with piecewise-constant controls may go on with piecewise-linear
+    /// controls where that is predicted to cost less (default true; docs/shooting.md "The
+    /// control parameterization").
+    pub linear_controls: bool,
 }
 
 impl MeshRefinement {
@@ -37,6 +41,7 @@ impl MeshRefinement {
             tolerance,
             max_intervals: 2000,
             max_meshes: 10,
+            linear_controls: true,
         }
     }
 
@@ -91,6 +96,10 @@ pub struct MeshRecord {
     pub split: usize,
     /// Pairs of neighbouring intervals merged to make the next mesh.
     pub merged: usize,
+    /// The control parameterization of each phase on this mesh (one entry for one phase).
+    pub controls: Vec<ControlParameterization>,
+    /// Phases (indices) whose controls become piecewise linear on the next mesh.
+    pub switched_to_linear: Vec<usize>,
 }
 
 /// How a refinement ended.
@@ -118,6 +127,12 @@ fn orders(controls: ControlParameterization) -> (f64, f64, f64) {
 
 /// Largest number of pieces one interval is split into per mesh.
 const MAX_PIECES: usize = 8;
+
+/// An interval's error estimate grows by up to about a fifth when a neighbour is split
+/// (its reconstruction then spans unequal lengths: measured 8.8e-7 to 1.04e-6 on the
+/// shuttle): a neighbour of a split interval above this share of the tolerance is split
+/// as well, so that the next mesh does not find it just above the tolerance.
+const GRADING_SHARE: f64 = 0.75;
 
 /// Neighbours are merged when both errors are below `tolerance / MERGE_RATIO`: with orders up
 /// to 4 the merged interval's error stays a sixth of the tolerance.
@@ -152,6 +167,21 @@ pub(crate) fn next_grid(
         }
     };
     let mut pieces: Vec<usize> = errors.iter().map(pieces_for).collect();
+    // grading: an unsplit neighbour of a split interval above GRADING_SHARE of the
+    // tolerance is halved too, and so on along the run of such intervals
+    let near = |i: usize| errors[i].max() > GRADING_SHARE * tol;
+    let mut graded = true;
+    while graded {
+        graded = false;
+        for i in 0..grid.len() {
+            let next_to_split =
+                (i > 0 && pieces[i - 1] > 1) || (i + 1 < grid.len() && pieces[i + 1] > 1);
+            if pieces[i] == 1 && near(i) && next_to_split {
+                pieces[i] = 2;
+                graded = true;
+            }
+        }
+    }
     // merge pairs of neighbours (left to right) that are both far below the tolerance
     let mut merge_with_next = vec![false; grid.len()];
     let mut merged = 0;
@@ -222,6 +252,7 @@ impl<M: OcpModel> Transcription<'_, M> {
         &self,
         nodes: &NodeValues,
         taus: &[Vec<f64>],
+        targets: &[ControlParameterization],
     ) -> Result<NodeValues, String> {
         let l = &self.layout;
         let n_old = l.intervals;
@@ -232,8 +263,8 @@ impl<M: OcpModel> Transcription<'_, M> {
         };
         let mut states = Vec::new();
         let mut controls = Vec::new();
-        for (&(first, last), tau) in segments.iter().zip(taus) {
-            let (s, c) = self.resample_segment(nodes, first, last, tau)?;
+        for ((&(first, last), tau), &target) in segments.iter().zip(taus).zip(targets) {
+            let (s, c) = self.resample_segment(nodes, first, last, tau, target)?;
             states.extend(s);
             controls.extend(c);
         }
@@ -247,14 +278,17 @@ impl<M: OcpModel> Transcription<'_, M> {
         })
     }
 
-    /// States and controls (per node) at the new normalized node times `tau` (0 to 1) of the segment of
-    /// old nodes `first..=last` (one phase, or all nodes of a one-phase problem).
+    /// States and controls (per node) at the new normalized node times `tau` (0 to 1) of the
+    /// segment of old nodes `first..=last` (one phase, or all nodes of a one-phase problem),
+    /// the controls in the parameterization `target` (a piecewise-constant control becomes
+    /// piecewise linear through its interval midpoints, [`Self::midpoint_interpolant`]).
     fn resample_segment(
         &self,
         nodes: &NodeValues,
         first: usize,
         last: usize,
         tau: &[f64],
+        target: ControlParameterization,
     ) -> Result<SegmentNodes, String> {
         let n_old = last - first;
         let nx = self.layout.nx;
@@ -310,8 +344,29 @@ impl<M: OcpModel> Transcription<'_, M> {
             }
         }
         states[n_new] = nodes.states[last].clone();
-        let controls: Vec<Vec<f64>> = match self.layout.controls(first) {
-            ControlParameterization::PiecewiseConstant => {
+        use ControlParameterization::{PiecewiseConstant, PiecewiseLinear};
+        let linear_at = |t: f64| -> Vec<f64> {
+            let k = holder(t);
+            let w = ((t - old[k]) / (old[k + 1] - old[k])).clamp(0.0, 1.0);
+            nodes.controls[first + k]
+                .iter()
+                .zip(&nodes.controls[first + k + 1])
+                .map(|(a, b)| a + (b - a) * w)
+                .collect()
+        };
+        let controls: Vec<Vec<f64>> = match (self.layout.controls(first), target) {
+            (PiecewiseConstant, PiecewiseLinear) => tau
+                .iter()
+                .map(|&t| self.midpoint_interpolant(nodes, first + holder(t), t))
+                .collect(),
+            (PiecewiseLinear, PiecewiseConstant) => {
+                let mut c: Vec<Vec<f64>> = (0..n_new)
+                    .map(|j| linear_at(0.5 * (tau[j] + tau[j + 1])))
+                    .collect();
+                c.push(c[n_new - 1].clone());
+                c
+            }
+            (PiecewiseConstant, PiecewiseConstant) => {
                 let mut c: Vec<Vec<f64>> = (0..n_new)
                     .map(|j| {
                         let (a, b) = (tau[j], tau[j + 1]);
@@ -330,18 +385,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 c.push(c[n_new - 1].clone());
                 c
             }
-            ControlParameterization::PiecewiseLinear => tau
-                .iter()
-                .map(|&t| {
-                    let k = holder(t);
-                    let w = ((t - old[k]) / (old[k + 1] - old[k])).clamp(0.0, 1.0);
-                    nodes.controls[first + k]
-                        .iter()
-                        .zip(&nodes.controls[first + k + 1])
-                        .map(|(a, b)| a + (b - a) * w)
-                        .collect()
-                })
-                .collect(),
+            (PiecewiseLinear, PiecewiseLinear) => tau.iter().map(|&t| linear_at(t)).collect(),
         };
         Ok((states, controls))
     }
@@ -613,24 +657,41 @@ pub(crate) fn solve_refined<M: OcpModel>(
             max_path_violation: largest(|e| e.path),
             split: 0,
             merged: 0,
+            controls: transcription.layout.phase_controls.clone(),
+            switched_to_linear: Vec::new(),
         };
         let solved = matches!(
             solution.status,
             SqpStatus::Converged | SqpStatus::AcceptableLevel
         );
         let met = solved && record.max_error <= refinement.tolerance;
-        let next = if solved && !met && meshes.len() + 1 < refinement.max_meshes {
-            if phases.is_empty() {
-                next_grid(
-                    &solution.grid,
-                    e,
-                    transcription_options.controls,
-                    refinement,
-                )
-                .map(|(grid, split, merged)| (vec![grid], split, merged))
-            } else {
-                next_phase_grids(&solution, &transcription.layout.phase_controls, refinement)
-            }
+        let go_on = solved && !met && meshes.len() + 1 < refinement.max_meshes;
+        // each phase's grid and shooting intervals (one phase: the whole horizon)
+        let spans: Vec<(Vec<f64>, std::ops::Range<usize>)> = if phases.is_empty() {
+            vec![(solution.grid.clone(), 0..e.len())]
+        } else {
+            solution
+                .phases
+                .iter()
+                .map(|p| (p.grid.clone(), p.nodes.0..p.nodes.1))
+                .collect()
+        };
+        let controls = transcription.layout.phase_controls.clone();
+        let choices = if go_on && refinement.linear_controls {
+            control_choices(
+                problem,
+                &transcription_options,
+                &phases,
+                &transcription,
+                &solution,
+                &spans,
+                refinement.tolerance,
+            )?
+        } else {
+            Vec::new()
+        };
+        let next = if go_on {
+            next_grids(&spans, e, &controls, &choices, refinement)
         } else {
             None
         };
@@ -682,8 +743,13 @@ pub(crate) fn solve_refined<M: OcpModel>(
                         merged,
                         grids.iter().map(Vec::len).sum::<usize>()
                     );
+                    for c in &choices {
+                        let name = phases.get(c.phase).map(|p| p.name.as_str());
+                        let _ = writeln!(w, "  {}", c.describe(name, meshes.len() + 2));
+                    }
                 }
             }
+            record.switched_to_linear = choices.iter().map(|c| c.phase).collect();
         }
         meshes.push(record);
         if let Some(message) = stop_reason {
@@ -692,18 +758,27 @@ pub(crate) fn solve_refined<M: OcpModel>(
                     let _ = writeln!(w, "mesh refinement: {message}");
                     let _ = writeln!(
                         w,
-                        "  mesh  intervals  iterations  seconds   objective          largest error"
+                        "  mesh  intervals  iterations  seconds   objective          largest error  controls"
                     );
                     for (i, m) in meshes.iter().enumerate() {
+                        let controls: Vec<&str> = m
+                            .controls
+                            .iter()
+                            .map(|c| match c {
+                                ControlParameterization::PiecewiseConstant => "constant",
+                                ControlParameterization::PiecewiseLinear => "linear",
+                            })
+                            .collect();
                         let _ = writeln!(
                             w,
-                            "  {:>4}  {:>9}  {:>10}  {:>7.3}   {:<17.10e}  {:.2e}",
+                            "  {:>4}  {:>9}  {:>10}  {:>7.3}   {:<17.10e}  {:<13.2e}  {}",
                             i + 1,
                             m.intervals,
                             m.iterations,
                             m.seconds,
                             m.objective,
-                            m.max_error
+                            m.max_error,
+                            controls.join(", ")
                         );
                     }
                 }
@@ -726,9 +801,13 @@ pub(crate) fn solve_refined<M: OcpModel>(
             &solution.sqp.constraint_multipliers,
             &solution.sqp.bound_multipliers,
         );
+        let mut next_controls = controls;
+        for c in &choices {
+            next_controls[c.phase] = ControlParameterization::PiecewiseLinear;
+        }
         start = Some((
             transcription
-                .resample(&nodes, &taus)
+                .resample(&nodes, &taus, &next_controls)
                 .map_err(|m| ProblemError::new("transcription.refinement", m))?,
             profile,
         ));
@@ -736,26 +815,218 @@ pub(crate) fn solve_refined<M: OcpModel>(
             let grid = grids.pop().expect("one grid for one phase");
             transcription_options.intervals = grid.len();
             transcription_options.grid = grid;
+            transcription_options.controls = next_controls[0];
         } else {
-            for (phase, grid) in phases.iter_mut().zip(grids) {
+            for ((phase, grid), c) in phases.iter_mut().zip(grids).zip(&next_controls) {
                 phase.intervals = grid.len();
                 phase.grid = grid;
+                phase.controls = Some(*c);
             }
         }
     }
 }
 
-/// The next grid of every phase of a multi-phase solution ([`next_grid`] phase by phase,
-/// each with the interval budget the other phases leave), with the intervals split and the
-/// pairs merged over all phases; `None` when no phase changes.
-fn next_phase_grids(
+/// A phase whose piecewise-constant controls become piecewise linear on the next mesh, with
+/// the prediction that chose it.
+struct ControlChoice {
+    /// The phase (0 for one phase).
+    phase: usize,
+    /// The error estimates of the phase's intervals with piecewise-linear controls
+    /// ([`Transcription::linear_control_nodes`] of this mesh's solution).
+    errors: Vec<IntervalError>,
+    /// Predicted intervals with piecewise-constant controls ([`predicted_intervals`]).
+    constant_intervals: f64,
+    /// Predicted intervals with piecewise-linear controls.
+    linear_intervals: f64,
+    /// Sensitivity columns of one interval with constant controls ([`interval_columns`]).
+    constant_columns: usize,
+    /// The same with linear controls.
+    linear_columns: usize,
+}
+
+impl ControlChoice {
+    /// The log line of the switch, for the phase `name` (none for one phase) from mesh
+    /// `next_mesh` (counted from 1).
+    fn describe(&self, name: Option<&str>, next_mesh: usize) -> String {
+        let which = name.map_or(String::new(), |n| format!("phase {n}: "));
+        format!(
+            "{which}piecewise-linear controls from mesh {next_mesh}: predicted {:.0} intervals of {} sensitivity columns against {:.0} of {} with constant controls",
+            self.linear_intervals, self.linear_columns, self.constant_intervals, self.constant_columns
+        )
+    }
+}
+
+/// Intervals a phase is predicted to need for `tolerance` from its intervals' estimates:
+/// each interval counts `max(1, (e / tolerance)^(1 / order))` for the largest of its three
+/// measures (the pieces of [`next_grid`] without their per-mesh cap); infinite where an
+/// estimate is.
+fn predicted_intervals(
+    errors: &[IntervalError],
+    controls: ControlParameterization,
+    tolerance: f64,
+) -> f64 {
+    let (oi, oc, op) = orders(controls);
+    let need = |v: f64, order: f64| {
+        if v.is_nan() {
+            f64::INFINITY
+        } else {
+            (v / tolerance).powf(1.0 / order).max(1.0)
+        }
+    };
+    errors
+        .iter()
+        .map(|e| {
+            need(e.integration, oi)
+                .max(need(e.control, oc))
+                .max(need(e.path, op))
+        })
+        .sum()
+}
+
+/// A jump in a phase's piecewise-constant controls `q` (one vector per interval, of
+/// lengths `h`): the first interval boundary k (between q[k - 1] and q[k]) where a control's
+/// slope between the interval midpoints, `|q[k] - q[k - 1]| / ((h[k - 1] + h[k]) / 2)`, is
+/// more than [`JUMP_RATIO`] times its slope at both neighbouring boundaries (0 outside the
+/// phase) and its change more than [`JUMP_SHARE`] of its range over the phase. A smooth
+/// control has about the same slope u' at neighbouring boundaries; a switch, a bang-bang
+/// arc's end or the wrap of an unbounded angle by 2 pi has a slope of about jump / h. A
+/// continuous piecewise-linear control cannot follow a jump, and its ramp across one is a
+/// local optimum the SQP may not leave (orbit raising's thrust angle).
+fn control_jump(q: &[Vec<f64>], h: &[f64]) -> Option<usize> {
+    let n = q.len();
+    if n < 3 {
+        return None;
+    }
+    let nu = q[0].len();
+    (0..nu).find_map(|i| {
+        let (lo, hi) = q
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v[i]), b.max(v[i]))
+            });
+        let change = |k: usize| (q[k][i] - q[k - 1][i]).abs();
+        // the slope at boundary k (0 outside the phase)
+        let slope = |k: usize| {
+            if k == 0 || k >= n {
+                0.0
+            } else {
+                change(k) / (0.5 * (h[k - 1] + h[k]))
+            }
+        };
+        (1..n).find(|&k| {
+            let s = slope(k);
+            change(k) > JUMP_SHARE * (hi - lo)
+                && s > JUMP_RATIO * slope(k - 1)
+                && s > JUMP_RATIO * slope(k + 1)
+        })
+    })
+}
+
+/// A control's slope at a jump against its slope at the neighbouring boundaries.
+const JUMP_RATIO: f64 = 4.0;
+
+/// A jump's least share of the control's range over the phase (smaller changes are noise).
+const JUMP_SHARE: f64 = 0.05;
+
+/// The cost measure of one interval: the columns of its sensitivity matrix, which the
+/// derivative pass integrates (the states, the control vectors it depends on: one with
+/// constant, two with linear controls, the static parameters and the time).
+fn interval_columns(nx: usize, nu: usize, np: usize, controls: ControlParameterization) -> usize {
+    let vectors = match controls {
+        ControlParameterization::PiecewiseConstant => 1,
+        ControlParameterization::PiecewiseLinear => 2,
+    };
+    nx + vectors * nu + np + 1
+}
+
+/// The phases of this mesh with piecewise-constant controls that go on with
+/// piecewise-linear ones: those whose predicted intervals times columns are smaller with
+/// linear controls, the linear estimates taken from the solution's controls made
+/// piecewise linear through their midpoints on the same grid (docs/shooting.md "The
+/// control parameterization").
+fn control_choices<M: OcpModel>(
+    problem: &OptimalControlProblem<M>,
+    options: &crate::TranscriptionOptions,
+    phases: &[crate::Phase],
+    transcription: &Transcription<'_, M>,
     solution: &OcpSolution,
+    spans: &[(Vec<f64>, std::ops::Range<usize>)],
+    tolerance: f64,
+) -> Result<Vec<ControlChoice>, ProblemError> {
+    use ControlParameterization::{PiecewiseConstant, PiecewiseLinear};
+    let l = &transcription.layout;
+    if !l.phase_controls.contains(&PiecewiseConstant) || l.nu == 0 {
+        return Ok(Vec::new());
+    }
+    let mut linear_options = options.clone();
+    linear_options.controls = PiecewiseLinear;
+    if phases.is_empty() {
+        linear_options.grid = solution.grid.clone();
+    }
+    let mut linear_phases = phases.to_vec();
+    for (phase, span) in linear_phases.iter_mut().zip(&solution.phases) {
+        phase.controls = Some(PiecewiseLinear);
+        phase.grid = span.grid.clone();
+    }
+    let trial = Transcription::with_phases(
+        &problem.model,
+        problem.bounds.clone(),
+        problem.final_time,
+        problem.scaling.clone(),
+        linear_options,
+        linear_phases,
+    )?;
+    let nodes = transcription.linear_control_nodes(&transcription.unpack(&solution.sqp.x));
+    // (the trial covers every phase at once; a phase with a jump ignores its part)
+    let errors = trial.interval_errors(&nodes);
+    let np = problem.bounds.parameter.lower.len();
+    let constant_columns = interval_columns(l.nx, l.nu, np, PiecewiseConstant);
+    let linear_columns = interval_columns(l.nx, l.nu, np, PiecewiseLinear);
+    let solved_nodes = transcription.unpack(&solution.sqp.x);
+    let mut choices = Vec::new();
+    for (j, (_, range)) in spans.iter().enumerate() {
+        if l.phase_controls[j] != PiecewiseConstant
+            || control_jump(&solved_nodes.controls[range.clone()], &spans[j].0).is_some()
+        {
+            continue;
+        }
+        let constant = predicted_intervals(
+            &solution.interval_errors[range.clone()],
+            PiecewiseConstant,
+            tolerance,
+        );
+        let linear = predicted_intervals(&errors[range.clone()], PiecewiseLinear, tolerance);
+        if linear * (linear_columns as f64) < constant * (constant_columns as f64) {
+            choices.push(ControlChoice {
+                phase: j,
+                errors: errors[range.clone()].to_vec(),
+                constant_intervals: constant,
+                linear_intervals: linear,
+                constant_columns,
+                linear_columns,
+            });
+        }
+    }
+    Ok(choices)
+}
+
+/// The next grid of every phase (one phase: the whole horizon), from the phase's grid and
+/// the estimates of its intervals (`spans`: grid and shooting intervals per phase), each
+/// phase with the interval budget the other phases leave: [`next_grid`] with the phase's
+/// parameterization, or for a phase of `choices` with the linear estimates (its grid kept
+/// when they meet the tolerance). Also the intervals split and the pairs merged over all
+/// phases; `None` when no phase changes.
+fn next_grids(
+    spans: &[(Vec<f64>, std::ops::Range<usize>)],
+    errors: &[IntervalError],
     controls: &[ControlParameterization],
+    choices: &[ControlChoice],
     refinement: &MeshRefinement,
 ) -> Option<(Vec<Vec<f64>>, usize, usize)> {
-    let mut grids: Vec<Vec<f64>> = solution.phases.iter().map(|p| p.grid.clone()).collect();
-    let (mut split, mut merged, mut changed) = (0, 0, false);
-    for (j, span) in solution.phases.iter().enumerate() {
+    let mut grids: Vec<Vec<f64>> = spans.iter().map(|(g, _)| g.clone()).collect();
+    let (mut split, mut merged) = (0, 0);
+    let mut changed = !choices.is_empty();
+    for (j, (_, range)) in spans.iter().enumerate() {
         let others: usize = grids
             .iter()
             .enumerate()
@@ -766,8 +1037,11 @@ fn next_phase_grids(
             max_intervals: refinement.max_intervals.saturating_sub(others),
             ..refinement.clone()
         };
-        let errors = &solution.interval_errors[span.nodes.0..span.nodes.1];
-        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls[j], &budget) {
+        let (errors, controls) = match choices.iter().find(|c| c.phase == j) {
+            Some(c) => (&c.errors[..], ControlParameterization::PiecewiseLinear),
+            None => (&errors[range.clone()], controls[j]),
+        };
+        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls, &budget) {
             grids[j] = grid;
             split += s;
             merged += m;
@@ -854,5 +1128,91 @@ mod tests {
         assert!((next[1] - 0.25 / 3.0).abs() < 1e-15);
         r.max_intervals = 4;
         assert!(next_grid(&grid, &errors, PC, &r).is_none());
+    }
+
+    /// Grading: the unsplit neighbours of a split interval above 3/4 of the tolerance are
+    /// halved, along the whole run of such intervals; one below 3/4 stops the run.
+    #[test]
+    fn grading_halves_the_run_of_near_neighbours_of_a_split_interval() {
+        let r = MeshRefinement::to_tolerance(1e-6);
+        let grid = [0.2; 5];
+        let errors = [
+            error(0.0, 0.5e-6, 0.0),
+            error(0.0, 0.8e-6, 0.0),
+            error(0.0, 0.9e-6, 0.0),
+            error(0.0, 4e-6, 0.0),
+            error(0.0, 0.7e-6, 0.0),
+        ];
+        let (next, split, merged) = next_grid(&grid, &errors, PC, &r).unwrap();
+        // pieces 1, 2, 2, 2 (order 2: (4)^(1/2)), 1
+        assert_eq!(next.len(), 8);
+        assert_eq!((split, merged), (3, 0));
+        let expected = [0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.2];
+        for (h, e) in next.iter().zip(expected) {
+            assert!((h - e).abs() < 1e-15, "{next:?}");
+        }
+    }
+
+    /// A smooth control (on a uniform or a graded grid) has no jump; a bang-bang switch
+    /// and an angle wrapped by 2 pi have one, at the boundary where it happens.
+    #[test]
+    fn control_jumps_are_found_where_they_are() {
+        let uniform = vec![0.05; 20];
+        let smooth = |h: &[f64]| -> Vec<Vec<f64>> {
+            let mut t = 0.0;
+            h.iter()
+                .map(|&hk| {
+                    let mid = t + 0.5 * hk;
+                    t += hk;
+                    vec![(3.0 * mid).sin(), 2.0 * mid]
+                })
+                .collect()
+        };
+        assert_eq!(control_jump(&smooth(&uniform), &uniform), None);
+        // halves and eighths next to whole lengths
+        let graded: Vec<f64> = (0..20)
+            .map(|k| match k {
+                5..=6 => 0.025,
+                10..=17 => 0.00625,
+                _ => 0.05,
+            })
+            .collect();
+        let sum: f64 = graded.iter().sum();
+        let graded: Vec<f64> = graded.iter().map(|h| h / sum).collect();
+        assert_eq!(control_jump(&smooth(&graded), &graded), None);
+        // bang (3.5) then singular (about 2) then off, as Goddard's thrust at N = 50
+        let mut bang: Vec<Vec<f64>> = (0..20).map(|k| vec![2.0 + 0.02 * k as f64]).collect();
+        for q in bang.iter_mut().take(6) {
+            q[0] = 3.5;
+        }
+        assert_eq!(control_jump(&bang, &uniform), Some(6));
+        // a thrust angle rising through 4.7 rad, wrapped to -1.58 (orbit raising)
+        let wrapped: Vec<Vec<f64>> = (0..20)
+            .map(|k| {
+                let a = 3.0 + 0.2 * k as f64;
+                vec![if a > 4.75 {
+                    a - std::f64::consts::TAU
+                } else {
+                    a
+                }]
+            })
+            .collect();
+        assert_eq!(control_jump(&wrapped, &uniform), Some(9));
+    }
+
+    /// The predicted intervals count each interval's pieces for its largest measure at its
+    /// order, without the per-mesh cap: 400 x the tolerance in the control measure is 20
+    /// pieces with constant controls (order 2), 7.37 with linear ones (order 3).
+    #[test]
+    fn predicted_intervals_follow_the_orders() {
+        let errors = [error(0.0, 400e-6, 0.0), error(1e-7, 1e-7, 0.0)];
+        let constant = predicted_intervals(&errors, PC, 1e-6);
+        assert!((constant - 21.0).abs() < 1e-12, "{constant}");
+        let linear = predicted_intervals(&errors, ControlParameterization::PiecewiseLinear, 1e-6);
+        assert!((linear - (400f64.cbrt() + 1.0)).abs() < 1e-12, "{linear}");
+        assert_eq!(
+            predicted_intervals(&[error(f64::NAN, 0.0, 0.0)], PC, 1e-6),
+            f64::INFINITY
+        );
     }
 }

@@ -71,6 +71,9 @@ pub struct OcpSolution {
     pub grid: Vec<f64>,
     /// The error estimate of each interval (docs/shooting.md "Mesh refinement").
     pub interval_errors: Vec<IntervalError>,
+    /// Each phase's control parameterization (one entry for one phase); mesh refinement
+    /// may have made piecewise-constant controls piecewise linear.
+    pub control_parameterization: Vec<crate::ControlParameterization>,
     /// With mesh refinement, how it ended and every mesh solved (the last is this
     /// solution's); `None` without refinement.
     pub refinement: Option<RefinementOutcome>,
@@ -184,6 +187,7 @@ impl<M: OcpModel> Transcription<'_, M> {
                 node_times.windows(2).map(|w| (w[1] - w[0]) / tf).collect()
             },
             interval_errors,
+            control_parameterization: l.phase_controls.clone(),
             refinement: None,
             phases,
             sqp,

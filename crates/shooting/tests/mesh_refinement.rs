@@ -195,7 +195,7 @@ fn refinement_meets_a_state_bound_between_nodes() {
 #[test]
 fn refinement_reports_the_limit_that_stopped_it() {
     let (problem, guess) = brachistochrone();
-    let mut o = options(20, Some(1e-9));
+    let mut o = options(20, Some(1e-12));
     o.refinement.as_mut().unwrap().max_meshes = 2;
     let s = solve(&problem, &guess, &o, None).unwrap();
     let r = s.refinement.as_ref().unwrap();
@@ -204,7 +204,7 @@ fn refinement_reports_the_limit_that_stopped_it() {
     assert!(r.message.contains("max_meshes = 2"), "{}", r.message);
     assert_eq!(s.status, SqpStatus::Converged);
 
-    let mut o = options(20, Some(1e-9));
+    let mut o = options(20, Some(1e-12));
     o.refinement.as_mut().unwrap().max_intervals = 60;
     let s = solve(&problem, &guess, &o, None).unwrap();
     let r = s.refinement.as_ref().unwrap();

@@ -126,3 +126,33 @@ fn check_finds_a_non_finite_value_at_the_guess() {
     assert!(String::from_utf8_lossy(&o.stdout)
         .contains("at the guess: the model, constraints and objective are finite"));
 }
+
+/// A user-model phase in a problem on the built-in vehicle names its own expression: the
+/// coast of problems/examples/ssto-scramjet-rocket.json with dW/dt = sqrt(-W) (NaN for
+/// every weight) is reported as `phases[1].dynamics.W = NaN` on the coast's first interval,
+/// by `check` at the guess and by `solve`, not as the vehicle's rates (finite there).
+#[test]
+fn a_user_phase_on_the_vehicle_names_its_own_expression() {
+    let dir = scratch("phase");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let example = root.join("problems/examples/ssto-scramjet-rocket.json");
+    let mut p: Value = serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    assert_eq!(p["phases"][1]["name"], "coast");
+    p["phases"][1]["dynamics"]["W"] = "sqrt(-W)".into();
+    let vehicle = root.join("problems/vehicles/generic-hypersonic.json");
+    p["model"]["parameters"] = vehicle.to_str().unwrap().into();
+    p.as_object_mut().unwrap().remove("$schema");
+    let file = write(&dir, &p.to_string());
+    let o = ascent(&["check", &file]);
+    assert_eq!(o.status.code(), Some(8));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("phases[1].dynamics.W = NaN"), "{err}");
+    assert!(!err.contains("the dynamics are not finite"), "{err}");
+
+    let out = dir.join("result.json");
+    let o = ascent(&["solve", &file, "-o", out.to_str().unwrap(), "-q"]);
+    assert_eq!(o.status.code(), Some(8));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let m = r["message"].as_str().unwrap();
+    assert!(m.contains("phases[1].dynamics.W = NaN"), "{m}");
+}

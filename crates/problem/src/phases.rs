@@ -155,7 +155,15 @@ pub(crate) fn compile_phases(
         })?;
         any_vehicle |= on_vehicle;
         let mut model = phase_problem.problem.model;
-        model.labels = compiled.problem.model.labels.clone();
+        // the problem's names of variables and rows; the phase's own expressions under
+        // their own field paths (a user-model phase on a vehicle problem, or the vehicle in
+        // a user-model problem)
+        model.labels.model = compiled.problem.model.labels.model.clone();
+        for (label, name) in model.labels.dynamics.iter_mut().zip(&state_names) {
+            if spec.dynamics.contains_key(name) {
+                *label = at(&format!("dynamics.{name}"));
+            }
+        }
         models.push(model);
 
         // bounds in the phase

@@ -144,6 +144,19 @@ impl OcpModel for UserModel {
         self.path
             .eval([std::slice::from_ref(&t), x, u, p], &self.tables, out);
     }
+    fn phase_explain_non_finite(
+        &self,
+        phase: usize,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+    ) -> Option<String> {
+        match self.phases.get(phase) {
+            Some(model) => model.explain_non_finite(t, x, u, p),
+            None => self.explain_non_finite(t, x, u, p),
+        }
+    }
     fn phase_dynamics_and_running_cost<D: Scalar>(
         &self,
         phase: usize,

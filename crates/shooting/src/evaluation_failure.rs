@@ -78,10 +78,18 @@ impl<M: OcpModel> Transcription<'_, M> {
             kind => {
                 if let Some((sigma, x)) = self.first_non_finite_rate(k) {
                     let (t, u) = (model_time(sigma), controls_at(sigma));
-                    let what = self
-                        .model
-                        .explain_non_finite(t, &x[..nx], &u, parameters)
-                        .unwrap_or_else(|| "the dynamics are not finite".into());
+                    let what = if self.layout.phases > 0 {
+                        self.model.phase_explain_non_finite(
+                            self.layout.node_phase[k],
+                            t,
+                            &x[..nx],
+                            &u,
+                            parameters,
+                        )
+                    } else {
+                        self.model.explain_non_finite(t, &x[..nx], &u, parameters)
+                    }
+                    .unwrap_or_else(|| "the dynamics are not finite".into());
                     return EvalError::new(format!(
                         "{span}: {what} at {}",
                         describe_point(self.model.labels(), t, &x, &u, parameters)

@@ -39,6 +39,19 @@ pub trait OcpModel: Sync {
         let _ = (t, x, u, p);
         None
     }
+    /// [`Self::explain_non_finite`] for the model of `phase` (counted from 0) of a
+    /// multi-phase problem (default: the one-phase explanation).
+    fn phase_explain_non_finite(
+        &self,
+        phase: usize,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+    ) -> Option<String> {
+        let _ = phase;
+        self.explain_non_finite(t, x, u, p)
+    }
     /// Writes `dx/dt = f(t, x, u, p)` (state units per time unit) into `dxdt`, at time `t`
     /// (time units) with states `x`, controls `u` and static parameters `p` (model units).
     fn dynamics<D: Scalar>(

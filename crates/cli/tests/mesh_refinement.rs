@@ -384,3 +384,49 @@ fn refinement_refines_phases_of_either_control_parameterization() {
         assert!(p["grid"].as_array().unwrap().len() > 4, "{}", p["name"]);
     }
 }
+
+/// Where the integration error is what the tolerance needs, the refinement raises the RK4
+/// steps rather than splitting every interval: a clock c + i s = e^(i w t), w = 20 rad per
+/// unit time, integrated with one RK4 step per interval on 10 intervals (w h = 2: the
+/// integration estimate 0.24, the control's 0), drives y' = u + c from 0 to 1 at t = 1; the
+/// minimum of integral(u^2) is (1 - sin(w) / w)^2 = 0.910789148 (u constant). The file's
+/// grid is 9.2e-2 off; refined to 1e-6, the steps go 1 -> 8 after the first mesh and the
+/// objective ends 2.3e-7 from the closed form with every interval within the tolerance.
+#[test]
+fn refinement_raises_the_rk4_steps_where_the_integration_error_rules() {
+    let d = scratch("steps");
+    let problem = serde_json::json!({
+        "name": "fast-clock",
+        "model": {
+            "constants": {"w": 20},
+            "states": [{"name": "c", "unit": "1"}, {"name": "s", "unit": "1"},
+                       {"name": "y", "unit": "1"}],
+            "controls": [{"name": "u", "unit": "1"}],
+            "dynamics": {"c": "-w * s", "s": "w * c", "y": "u + c"}
+        },
+        "initial": {"c": 1, "s": 0, "y": 0},
+        "final": {"y": 1},
+        "time_unit": "1",
+        "final_time": 1,
+        "objective": {"minimize": "integral(u^2)"},
+        "transcription": {"intervals": 10, "steps": 1}
+    });
+    let file = d.join("clock.json");
+    std::fs::write(&file, problem.to_string()).unwrap();
+    let exact = (1.0 - 20f64.sin() / 20.0).powi(2);
+    let coarse = d.join("coarse.json");
+    expect_success(&ascent_solve(&file, &coarse, &[]));
+    let j = number(&read(&coarse)["objective"]);
+    assert!((j - exact).abs() / exact > 1e-2, "{j}");
+    let out = d.join("refined.json");
+    expect_success(&ascent_solve(&file, &out, &["--refine", "1e-6"]));
+    let r = read(&out);
+    let j = number(&r["objective"]);
+    assert!((j - exact).abs() / exact < 1e-6, "{j} against {exact}");
+    let refinement = &r["mesh"]["refinement"];
+    assert_eq!(refinement["tolerance_met"], true, "{refinement}");
+    let meshes = refinement["meshes"].as_array().unwrap();
+    assert_eq!(meshes[0]["steps"], serde_json::json!([1]));
+    assert_eq!(meshes[1]["steps"], serde_json::json!([8]));
+    assert_eq!(meshes[1]["controls"], serde_json::json!(["constant"]));
+}

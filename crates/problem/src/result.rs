@@ -199,6 +199,10 @@ pub struct MeshRow {
     /// entry for one phase).
     #[serde(default)]
     pub controls: Vec<String>,
+    /// Each phase's RK4 steps per interval on this mesh (null for an adaptive integrator;
+    /// `transcription.steps` or `phases[j].transcription.steps` accepts it).
+    #[serde(default)]
+    pub steps: Vec<Option<usize>>,
 }
 
 /// How a mesh refinement ended.
@@ -553,6 +557,7 @@ fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSectio
                         .iter()
                         .map(|&c| controls_word(c).into())
                         .collect(),
+                    steps: m.steps.clone(),
                 })
                 .collect(),
         }),

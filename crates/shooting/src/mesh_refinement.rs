@@ -5,7 +5,7 @@
 
 use std::io::Write;
 
-use ascent_ode::sample_trajectory;
+use ascent_ode::{sample_trajectory, Method};
 use ascent_sqp::SqpStatus;
 
 use crate::guess::InitialGuess;
@@ -100,6 +100,9 @@ pub struct MeshRecord {
     pub controls: Vec<ControlParameterization>,
     /// Phases (indices) whose controls become piecewise linear on the next mesh.
     pub switched_to_linear: Vec<usize>,
+    /// The RK4 steps per interval of each phase on this mesh (`None`: an adaptive
+    /// integrator).
+    pub steps: Vec<Option<usize>>,
 }
 
 /// How a refinement ended.
@@ -659,6 +662,10 @@ pub(crate) fn solve_refined<M: OcpModel>(
             merged: 0,
             controls: transcription.layout.phase_controls.clone(),
             switched_to_linear: Vec::new(),
+            steps: phase_methods(&transcription_options, &phases)
+                .iter()
+                .map(rk4_steps)
+                .collect(),
         };
         let solved = matches!(
             solution.status,
@@ -690,8 +697,20 @@ pub(crate) fn solve_refined<M: OcpModel>(
         } else {
             Vec::new()
         };
+        let raises = if go_on && !transcription_options.path_at_substeps {
+            step_raises(
+                &spans,
+                e,
+                &controls,
+                &choices,
+                &phase_methods(&transcription_options, &phases),
+                refinement.tolerance,
+            )
+        } else {
+            Vec::new()
+        };
         let next = if go_on {
-            next_grids(&spans, e, &controls, &choices, refinement)
+            next_grids(&spans, e, &controls, &choices, &raises, refinement)
         } else {
             None
         };
@@ -746,6 +765,10 @@ pub(crate) fn solve_refined<M: OcpModel>(
                     for c in &choices {
                         let name = phases.get(c.phase).map(|p| p.name.as_str());
                         let _ = writeln!(w, "  {}", c.describe(name, meshes.len() + 2));
+                    }
+                    for r in &raises {
+                        let name = phases.get(r.phase).map(|p| p.name.as_str());
+                        let _ = writeln!(w, "  {}", r.describe(name, meshes.len() + 2));
                     }
                 }
             }
@@ -811,6 +834,13 @@ pub(crate) fn solve_refined<M: OcpModel>(
                 .map_err(|m| ProblemError::new("transcription.refinement", m))?,
             profile,
         ));
+        for r in &raises {
+            let raised = Method::Rk4 { steps: r.steps };
+            match phases.get_mut(r.phase) {
+                Some(phase) => phase.integrator = Some(raised),
+                None => transcription_options.integrator = raised,
+            }
+        }
         if phases.is_empty() {
             let grid = grids.pop().expect("one grid for one phase");
             transcription_options.intervals = grid.len();
@@ -1010,22 +1040,150 @@ fn control_choices<M: OcpModel>(
     Ok(choices)
 }
 
+/// Phase j's estimates (shooting intervals `range` of `errors`) and parameterization for
+/// the next mesh: the linear estimates of its switch in `choices`, else its own.
+fn phase_estimates(
+    j: usize,
+    range: std::ops::Range<usize>,
+    errors: &[IntervalError],
+    controls: &[ControlParameterization],
+    choices: &[ControlChoice],
+) -> (Vec<IntervalError>, ControlParameterization) {
+    match choices.iter().find(|c| c.phase == j) {
+        Some(c) => (c.errors.clone(), ControlParameterization::PiecewiseLinear),
+        None => (errors[range].to_vec(), controls[j]),
+    }
+}
+
+/// Each phase's integrator on the transcription (one entry for one phase).
+fn phase_methods(options: &crate::TranscriptionOptions, phases: &[crate::Phase]) -> Vec<Method> {
+    if phases.is_empty() {
+        return vec![options.integrator];
+    }
+    phases
+        .iter()
+        .map(|p| p.integrator.unwrap_or(options.integrator))
+        .collect()
+}
+
+/// The steps of an RK4 integrator (`None` for an adaptive one).
+fn rk4_steps(method: &Method) -> Option<usize> {
+    match method {
+        Method::Rk4 { steps } => Some((*steps).max(1)),
+        _ => None,
+    }
+}
+
+/// The per-interval work of the NLP besides the integration (Hessian blocks, their
+/// convexification, the QP), in RK4 steps of the sensitivity pass: at the default 4 steps
+/// the derivatives took 3-50% of an iteration (docs/performance.md), so the rest costs at
+/// least about 4 steps.
+const NLP_STEPS_PER_INTERVAL: f64 = 4.0;
+
+/// A phase on RK4 whose steps are raised for the next mesh instead of splitting its
+/// intervals for their integration error.
+struct StepRaise {
+    /// The phase (0 for one phase).
+    phase: usize,
+    /// Steps on this mesh.
+    from: usize,
+    /// Steps on the next mesh (at most [`MAX_PIECES`] times `from`).
+    steps: usize,
+    /// Predicted intervals when splitting ([`predicted_intervals`]).
+    split_intervals: f64,
+    /// Predicted intervals with the raised steps.
+    raised_intervals: f64,
+}
+
+impl StepRaise {
+    /// The estimates with the integration measure scaled to the raised steps (RK4's error
+    /// over a fixed interval falls as steps^-4).
+    fn raised(&self, errors: &[IntervalError]) -> Vec<IntervalError> {
+        let factor = (self.from as f64 / self.steps as f64).powi(4);
+        errors
+            .iter()
+            .map(|e| IntervalError {
+                integration: e.integration * factor,
+                ..*e
+            })
+            .collect()
+    }
+
+    /// The log line of the raise, for the phase `name` (none for one phase) from mesh
+    /// `next_mesh` (counted from 1).
+    fn describe(&self, name: Option<&str>, next_mesh: usize) -> String {
+        let which = name.map_or(String::new(), |n| format!("phase {n}: "));
+        format!(
+            "{which}RK4 steps {} -> {} from mesh {next_mesh}: predicted {:.0} intervals of {} steps against {:.0} of {} by splitting (each interval also costs about {NLP_STEPS_PER_INTERVAL} steps of NLP work)",
+            self.from, self.steps, self.raised_intervals, self.steps, self.split_intervals, self.from
+        )
+    }
+}
+
+/// The phases on RK4 whose integration error is better met by more steps than by splitting:
+/// with s steps and the phase's largest integration estimate e above the tolerance, the
+/// steps that bring it to the tolerance are `s r`, `r = ceil((e / tolerance)^(1/4))` (at
+/// most [`MAX_PIECES`] per mesh); the predicted intervals with those steps (the integration
+/// estimates scaled by `r^-4`) times `s r + NLP_STEPS_PER_INTERVAL` are compared with the
+/// predicted intervals of splitting times `s + NLP_STEPS_PER_INTERVAL`.
+fn step_raises(
+    spans: &[(Vec<f64>, std::ops::Range<usize>)],
+    errors: &[IntervalError],
+    controls: &[ControlParameterization],
+    choices: &[ControlChoice],
+    methods: &[Method],
+    tolerance: f64,
+) -> Vec<StepRaise> {
+    let mut raises = Vec::new();
+    for (j, (_, range)) in spans.iter().enumerate() {
+        let Some(s) = rk4_steps(&methods[j]) else {
+            continue;
+        };
+        let (errors, controls) = phase_estimates(j, range.clone(), errors, controls, choices);
+        let largest = errors.iter().map(|e| e.integration).fold(0.0, f64::max);
+        if !(largest > tolerance && largest.is_finite()) {
+            continue;
+        }
+        let needed = (largest / tolerance).powf(0.25).ceil();
+        let r = needed.min(MAX_PIECES as f64) as usize;
+        let candidate = StepRaise {
+            phase: j,
+            from: s,
+            steps: s * r,
+            split_intervals: predicted_intervals(&errors, controls, tolerance),
+            raised_intervals: 0.0,
+        };
+        let raised_intervals = predicted_intervals(&candidate.raised(&errors), controls, tolerance);
+        let split_cost = candidate.split_intervals * (s as f64 + NLP_STEPS_PER_INTERVAL);
+        let raise_cost = raised_intervals * ((s * r) as f64 + NLP_STEPS_PER_INTERVAL);
+        if raise_cost < split_cost {
+            raises.push(StepRaise {
+                raised_intervals,
+                ..candidate
+            });
+        }
+    }
+    raises
+}
+
 /// The next grid of every phase (one phase: the whole horizon), from the phase's grid and
 /// the estimates of its intervals (`spans`: grid and shooting intervals per phase), each
 /// phase with the interval budget the other phases leave: [`next_grid`] with the phase's
-/// parameterization, or for a phase of `choices` with the linear estimates (its grid kept
-/// when they meet the tolerance). Also the intervals split and the pairs merged over all
-/// phases; `None` when no phase changes.
+/// parameterization, or for a phase of `choices` with the linear estimates, and for a phase
+/// of `raises` with its integration estimates scaled to the raised steps (its grid kept when
+/// the estimates meet the tolerance). Also the intervals split and the pairs merged over
+/// all phases; `None` when no phase changes.
 fn next_grids(
     spans: &[(Vec<f64>, std::ops::Range<usize>)],
     errors: &[IntervalError],
     controls: &[ControlParameterization],
     choices: &[ControlChoice],
+    raises: &[StepRaise],
     refinement: &MeshRefinement,
 ) -> Option<(Vec<Vec<f64>>, usize, usize)> {
     let mut grids: Vec<Vec<f64>> = spans.iter().map(|(g, _)| g.clone()).collect();
     let (mut split, mut merged) = (0, 0);
-    let mut changed = !choices.is_empty();
+    let mut changed = !choices.is_empty() || !raises.is_empty();
     for (j, (_, range)) in spans.iter().enumerate() {
         let others: usize = grids
             .iter()
@@ -1037,11 +1195,12 @@ fn next_grids(
             max_intervals: refinement.max_intervals.saturating_sub(others),
             ..refinement.clone()
         };
-        let (errors, controls) = match choices.iter().find(|c| c.phase == j) {
-            Some(c) => (&c.errors[..], ControlParameterization::PiecewiseLinear),
-            None => (&errors[range.clone()], controls[j]),
+        let (errors, controls) = phase_estimates(j, range.clone(), errors, controls, choices);
+        let errors = match raises.iter().find(|r| r.phase == j) {
+            Some(r) => r.raised(&errors),
+            None => errors,
         };
-        if let Some((grid, s, m)) = next_grid(&grids[j], errors, controls, &budget) {
+        if let Some((grid, s, m)) = next_grid(&grids[j], &errors, controls, &budget) {
             grids[j] = grid;
             split += s;
             merged += m;

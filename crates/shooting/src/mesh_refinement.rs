@@ -985,7 +985,18 @@ fn control_choices<M: OcpModel>(
 ) -> Result<Vec<ControlChoice>, ProblemError> {
     use ControlParameterization::{PiecewiseConstant, PiecewiseLinear};
     let l = &transcription.layout;
-    if !l.phase_controls.contains(&PiecewiseConstant) || l.nu == 0 {
+    if l.nu == 0 {
+        return Ok(Vec::new());
+    }
+    // the phases with piecewise-constant controls that do not jump
+    let solved_nodes = transcription.unpack(&solution.sqp.x);
+    let candidates: Vec<usize> = (0..spans.len())
+        .filter(|&j| {
+            l.phase_controls[j] == PiecewiseConstant
+                && control_jump(&solved_nodes.controls[spans[j].1.clone()], &spans[j].0).is_none()
+        })
+        .collect();
+    if candidates.is_empty() {
         return Ok(Vec::new());
     }
     let mut linear_options = options.clone();
@@ -1006,20 +1017,14 @@ fn control_choices<M: OcpModel>(
         linear_options,
         linear_phases,
     )?;
-    let nodes = transcription.linear_control_nodes(&transcription.unpack(&solution.sqp.x));
-    // (the trial covers every phase at once; a phase with a jump ignores its part)
-    let errors = trial.interval_errors(&nodes);
+    // (the trial covers every phase at once; only the candidates' parts are read)
+    let errors = trial.interval_errors(&transcription.linear_control_nodes(&solved_nodes));
     let np = problem.bounds.parameter.lower.len();
     let constant_columns = interval_columns(l.nx, l.nu, np, PiecewiseConstant);
     let linear_columns = interval_columns(l.nx, l.nu, np, PiecewiseLinear);
-    let solved_nodes = transcription.unpack(&solution.sqp.x);
     let mut choices = Vec::new();
-    for (j, (_, range)) in spans.iter().enumerate() {
-        if l.phase_controls[j] != PiecewiseConstant
-            || control_jump(&solved_nodes.controls[range.clone()], &spans[j].0).is_some()
-        {
-            continue;
-        }
+    for j in candidates {
+        let range = spans[j].1.clone();
         let constant = predicted_intervals(
             &solution.interval_errors[range.clone()],
             PiecewiseConstant,

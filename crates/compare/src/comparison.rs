@@ -344,11 +344,7 @@ fn refine(
                 f64::NAN
             },
             max_error: m.max_error,
-            controls: match m.controls.first() {
-                Some(ascent_shooting::ControlParameterization::PiecewiseLinear) => "linear",
-                _ => "constant",
-            }
-            .into(),
+            controls: m.controls.first().map_or("constant", |c| c.word()).into(),
         })
         .collect();
     Ok(RefinedSolve {

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
-use ascent_shooting::{ControlParameterization, OcpSolution};
+use ascent_shooting::OcpSolution;
 use serde::{Deserialize, Serialize};
 
 use crate::convert::{CompiledProblem, Sense};
@@ -493,14 +493,6 @@ impl ResultFile {
     }
 }
 
-/// The problem file's word for a control parameterization (`transcription.controls`).
-fn controls_word(c: ControlParameterization) -> &'static str {
-    match c {
-        ControlParameterization::PiecewiseConstant => "constant",
-        ControlParameterization::PiecewiseLinear => "linear",
-    }
-}
-
 fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSection {
     let user_objective = |v: f64| match problem.sense {
         Sense::Minimize => finite(v),
@@ -531,7 +523,7 @@ fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSectio
         controls: solution
             .control_parameterization
             .iter()
-            .map(|&c| controls_word(c).into())
+            .map(|c| c.word().into())
             .collect(),
         refinement: solution.refinement.as_ref().map(|r| RefinementRow {
             tolerance: r.tolerance,
@@ -552,11 +544,7 @@ fn mesh_section(problem: &CompiledProblem, solution: &OcpSolution) -> MeshSectio
                     max_path_violation: finite(m.max_path_violation),
                     split: m.split,
                     merged: m.merged,
-                    controls: m
-                        .controls
-                        .iter()
-                        .map(|&c| controls_word(c).into())
-                        .collect(),
+                    controls: m.controls.iter().map(|c| c.word().into()).collect(),
                     steps: m.steps.clone(),
                 })
                 .collect(),

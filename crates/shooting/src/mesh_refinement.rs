@@ -98,8 +98,6 @@ pub struct MeshRecord {
     pub merged: usize,
     /// The control parameterization of each phase on this mesh (one entry for one phase).
     pub controls: Vec<ControlParameterization>,
-    /// Phases (indices) whose controls become piecewise linear on the next mesh.
-    pub switched_to_linear: Vec<usize>,
     /// The RK4 steps per interval of each phase on this mesh (`None`: an adaptive
     /// integrator).
     pub steps: Vec<Option<usize>>,
@@ -661,7 +659,6 @@ pub(crate) fn solve_refined<M: OcpModel>(
             split: 0,
             merged: 0,
             controls: transcription.layout.phase_controls.clone(),
-            switched_to_linear: Vec::new(),
             steps: phase_methods(&transcription_options, &phases)
                 .iter()
                 .map(rk4_steps)
@@ -772,7 +769,6 @@ pub(crate) fn solve_refined<M: OcpModel>(
                     }
                 }
             }
-            record.switched_to_linear = choices.iter().map(|c| c.phase).collect();
         }
         meshes.push(record);
         if let Some(message) = stop_reason {
@@ -784,14 +780,7 @@ pub(crate) fn solve_refined<M: OcpModel>(
                         "  mesh  intervals  iterations  seconds   objective          largest error  controls"
                     );
                     for (i, m) in meshes.iter().enumerate() {
-                        let controls: Vec<&str> = m
-                            .controls
-                            .iter()
-                            .map(|c| match c {
-                                ControlParameterization::PiecewiseConstant => "constant",
-                                ControlParameterization::PiecewiseLinear => "linear",
-                            })
-                            .collect();
+                        let controls: Vec<&str> = m.controls.iter().map(|c| c.word()).collect();
                         let _ = writeln!(
                             w,
                             "  {:>4}  {:>9}  {:>10}  {:>7.3}   {:<17.10e}  {:<13.2e}  {}",

@@ -193,6 +193,16 @@ pub enum ControlParameterization {
     PiecewiseLinear,
 }
 
+impl ControlParameterization {
+    /// The problem file's word for it (`transcription.controls`): "constant" or "linear".
+    pub fn word(self) -> &'static str {
+        match self {
+            Self::PiecewiseConstant => "constant",
+            Self::PiecewiseLinear => "linear",
+        }
+    }
+}
+
 /// Scales: the NLP works with `x / scale`. Choose them near the typical magnitude of each
 /// quantity (for the vehicle: h ~ 1e5 ft, V ~ 1e4 ft/s, gamma ~ 0.1 rad, W ~ 1e5 lb).
 #[derive(Clone, Debug, PartialEq)]

@@ -250,6 +250,23 @@ def test_a_multi_phase_result_has_its_phases_with_their_own_samples(root):
     assert np.all(np.abs(np.diff(coast.dense.states["m"])) < 1e-15)
     assert np.all(np.diff(coast.nodes.states["m"]) == 0.0)
     assert np.all(np.diff(thrust.nodes.states["m"]) < 0.0)
+    # every phase has every state and control of the model
+    assert all(p.states == ["h", "v", "m"] and p.controls == ["T"] for p in r.phases)
+
+
+def test_a_phase_names_the_states_and_controls_it_has(root):
+    # problems/examples/ssto-scramjet-rocket.json: the coast has no controls, the burn only
+    # alpha, and dv is a state of the burn only (one iteration is enough to see the phases)
+    r = ascent.solve(root / "problems/examples/ssto-scramjet-rocket.json", max_iterations=1)
+    assert [(p.name, p.states, p.controls) for p in r.phases] == [
+        ("scramjet", ["h", "V", "gamma", "W"], ["alpha", "phi"]),
+        ("coast", ["h", "V", "gamma", "W"], []),
+        ("burn", ["h", "V", "gamma", "W", "dv"], ["alpha"]),
+    ]
+    scramjet, coast, burn = r.phases
+    # a control a phase does not have is fixed at 0 (its nodes with a control: all but the last)
+    assert np.all(coast.nodes.controls["alpha"][:-1] == 0.0)
+    assert np.all(burn.nodes.controls["phi"][:-1] == 0.0)
 
 
 def test_check_lists_the_phases(root):
@@ -258,4 +275,6 @@ def test_check_lists_the_phases(root):
     assert c["intervals"] == 100
     assert c["phases"][0]["duration"] == {"fixed": 75.2}
     assert c["phases"][3]["duration"]["upper"] == 700.0
+    # each phase's states and controls (Delta III's phases have them all)
+    assert all(len(p["states"]) == 7 and len(p["controls"]) == 3 for p in c["phases"])
     assert ascent.check(root / "problems/benchmarks/goddard.json")["phases"] == []

@@ -117,6 +117,34 @@ pub fn run(path: &Path) -> u8 {
             phase.name,
             phase.intervals
         );
+        if let Some(uses) = p.phase_uses.get(j) {
+            if uses.states.len() < p.states.len() || uses.controls.len() < p.controls.len() {
+                let list = |v: &[String]| {
+                    if v.is_empty() {
+                        "none".to_string()
+                    } else {
+                        v.join(", ")
+                    }
+                };
+                let held: Vec<&str> = (p.states.iter())
+                    .filter(|s| !uses.states.contains(&s.name))
+                    .map(|s| s.name.as_str())
+                    .collect();
+                let fixed: Vec<String> = (p.controls.iter().enumerate())
+                    .filter(|(_, c)| !uses.controls.contains(&c.name))
+                    .map(|(i, c)| format!("{} = {}", c.name, phase.control.lower[i]))
+                    .collect();
+                let mut line = format!("    states {}", list(&uses.states));
+                if !held.is_empty() {
+                    line += &format!(" (held: {})", held.join(", "));
+                }
+                line += &format!("; controls {}", list(&uses.controls));
+                if !fixed.is_empty() {
+                    line += &format!(" (fixed: {})", fixed.join(", "));
+                }
+                outln!("{line}");
+            }
+        }
     }
     outln!("  guess:       {}", describe_guess(&p.guess));
     let o = &p.options.sqp;

@@ -127,12 +127,12 @@ fn check_finds_a_non_finite_value_at_the_guess() {
         .contains("at the guess: the model, constraints and objective are finite"));
 }
 
-/// A user-model phase in a problem on the built-in vehicle names its own expression: the
+/// A user-model phase after a phase on the built-in vehicle names its own expression: the
 /// coast of problems/examples/ssto-scramjet-rocket.json with dW/dt = sqrt(-W) (NaN for
 /// every weight) is reported as `phases[1].dynamics.W = NaN` on the coast's first interval,
 /// by `check` at the guess and by `solve`, not as the vehicle's rates (finite there).
 #[test]
-fn a_user_phase_on_the_vehicle_names_its_own_expression() {
+fn a_user_phase_after_the_vehicle_names_its_own_expression() {
     let dir = scratch("phase");
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let example = root.join("problems/examples/ssto-scramjet-rocket.json");
@@ -140,7 +140,7 @@ fn a_user_phase_on_the_vehicle_names_its_own_expression() {
     assert_eq!(p["phases"][1]["name"], "coast");
     p["phases"][1]["dynamics"]["W"] = "sqrt(-W)".into();
     let vehicle = root.join("problems/vehicles/generic-hypersonic.json");
-    p["model"]["parameters"] = vehicle.to_str().unwrap().into();
+    p["phases"][0]["parameters"] = vehicle.to_str().unwrap().into();
     p.as_object_mut().unwrap().remove("$schema");
     let file = write(&dir, &p.to_string());
     let o = ascent(&["check", &file]);

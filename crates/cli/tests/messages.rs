@@ -90,7 +90,8 @@ fn a_problem_file_with_a_byte_order_mark_solves() {
     );
 }
 
-/// `check` on phases of different models names each phase's model and its own integrator.
+/// `check` on phases of different models names each phase's model, its own integrator and
+/// the states and controls it has.
 #[test]
 fn check_names_each_phase_s_model_and_integrator() {
     let example = repo("problems/examples/ssto-scramjet-rocket.json");
@@ -123,6 +124,10 @@ fn check_names_each_phase_s_model_and_integrator() {
         "phase 0 'scramjet': on the built-in vehicle, 50 intervals",
         "phase 1 'coast': on its user-model dynamics, 20 intervals",
         "burn: 10 intervals, RK4 with 2 steps per interval",
+        // what each phase has, what it holds and fixes
+        "    states h, V, gamma, W (held: dv); controls alpha, phi\n",
+        "    states h, V, gamma, W (held: dv); controls none (fixed: alpha = 0, phi = 0)\n",
+        "    states h, V, gamma, W, dv; controls alpha (fixed: phi = 0)\n",
     ] {
         assert!(stdout.contains(line), "'{line}' not in:\n{stdout}");
     }

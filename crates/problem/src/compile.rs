@@ -52,6 +52,11 @@ pub struct Names {
     /// phase's end, `initial(x, j)`, `final(x, j)` and `tf(j)` phase j's (0-based, or the
     /// phase's name). The phases' names in order (empty for one phase).
     pub phases: Vec<String>,
+    /// States and controls that point expressions may not use: those of a phase that the
+    /// phase does not have (`phases[j].uses`; empty otherwise).
+    pub absent: Vec<String>,
+    /// The phase `absent` belongs to, for messages (e.g. `phases[1] 'coast'`).
+    pub absent_in: String,
 }
 
 /// Names that the language reserves.
@@ -212,6 +217,12 @@ impl<'n, 't> Compiler<'n, 't> {
         let control = n.controls.iter().position(|s| s == name);
         let definition = n.definitions.iter().position(|d| d.0 == name);
         match visible {
+            Some(_) if n.absent.iter().any(|a| a == name) => {
+                return err(column, format!(
+                    "'{name}' is not in {} (its uses leaves it out); add '{name}' to the phase's uses, or leave it out of this expression",
+                    n.absent_in
+                ));
+            }
             Some(v) => {
                 if name == "t" {
                     return Ok(self.builder.push(Op::Input(0, 0)));

@@ -20,7 +20,9 @@ use crate::format::*;
 use crate::result::{ConstraintInfo, NamedUnit, ResultTrajectory};
 use crate::table::{Interpolation1d, Interpolation2d, Table1d, Table2d};
 use crate::tape::{Op, Tables, TapeBuilder};
-use crate::user_model::{UserModel, VEHICLE_CONTROLS, VEHICLE_MODEL, VEHICLE_STATES};
+use crate::user_model::{
+    UserModel, VehicleLayout, VEHICLE_CONTROLS, VEHICLE_MODEL, VEHICLE_STATES,
+};
 use ascent_vehicle::VehicleParameters;
 
 /// Whether the objective is minimized or maximized.
@@ -75,6 +77,18 @@ pub struct CompiledProblem {
     /// The file's `transcription` and `solver` keys whose values differ from the defaults,
     /// as `section.key = value` in the file's words (the solve log's header).
     pub options_set: Vec<String>,
+    /// A multi-phase problem's states and controls of each phase (`phases[j].uses`; empty
+    /// for one phase).
+    pub phase_uses: Vec<PhaseUses>,
+}
+
+/// The states and controls a phase has, by name, in model order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PhaseUses {
+    /// States the phase has (the others keep their values through it).
+    pub states: Vec<String>,
+    /// Controls the phase has (the others are fixed in it).
+    pub controls: Vec<String>,
 }
 
 /// The keys of `section` (a serialized `transcription` or `solver` section) whose values
@@ -101,11 +115,15 @@ fn differing_keys<T: serde::Serialize>(name: &str, section: &T, defaults: &T) ->
 
 /// The built-in vehicle of `model`, if it names one: checks the name, loads the parameters
 /// (a file path relative to the problem file, or inline), and requires the states
-/// (h, V, gamma, W) and controls (alpha, phi) in that order with no dynamics.
+/// (h, V, gamma, W) and controls (alpha, phi) in that order with no dynamics. With
+/// `by_name` (a phase on the vehicle in a user-model problem) the model may have more
+/// states and controls, in any order: the layout says where the vehicle's are (`None` when
+/// they are the model's, in order).
 fn builtin_vehicle(
     model: &ModelSpec,
     base: &Path,
-) -> Result<Option<VehicleParameters>, InputError> {
+    by_name: bool,
+) -> Result<Option<(VehicleParameters, Option<VehicleLayout>)>, InputError> {
     let Some(builtin) = &model.builtin else {
         if model.parameters.is_some() {
             return Err(InputError::new(
@@ -148,25 +166,55 @@ fn builtin_vehicle(
     fn names(list: &[VariableSpec]) -> Vec<&str> {
         list.iter().map(|v| v.name.as_str()).collect()
     }
-    if names(&model.states) != VEHICLE_STATES {
+    let (states, controls) = (names(&model.states), names(&model.controls));
+    let layout = if by_name && (states != VEHICLE_STATES || controls != VEHICLE_CONTROLS) {
+        let find = |list: &[&str], field: &str, wanted: &[&str]| {
+            wanted
+                .iter()
+                .map(|w| {
+                    list.iter().position(|n| n == w).ok_or_else(|| {
+                        InputError::new(
+                            field,
+                            format!("has no '{w}'; the built-in vehicle needs the states {VEHICLE_STATES:?} (ft, ft/s, rad, lb) and the controls {VEHICLE_CONTROLS:?} (rad, -) among the model's"),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<usize>, InputError>>()
+        };
+        let s = find(&states, "model.states", &VEHICLE_STATES)?;
+        let c = find(&controls, "model.controls", &VEHICLE_CONTROLS)?;
+        Some(VehicleLayout {
+            states: [s[0], s[1], s[2], s[3]],
+            controls: [c[0], c[1]],
+        })
+    } else if states != VEHICLE_STATES {
         return Err(InputError::new(
             "model.states",
             format!("the built-in vehicle's states are {VEHICLE_STATES:?} (ft, ft/s, rad, lb), in this order; list them with their bounds and scales"),
         ));
-    }
-    if names(&model.controls) != VEHICLE_CONTROLS {
+    } else if controls != VEHICLE_CONTROLS {
         return Err(InputError::new(
             "model.controls",
             format!("the built-in vehicle's controls are {VEHICLE_CONTROLS:?} (rad, -), in this order; list them with their bounds and scales"),
         ));
-    }
+    } else {
+        None
+    };
     if !model.dynamics.is_empty() {
         return Err(InputError::new(
             "model.dynamics",
             "the built-in vehicle brings its own equations of motion; remove model.dynamics",
         ));
     }
-    Ok(Some(vehicle))
+    Ok(Some((vehicle, layout)))
+}
+
+/// What phase j of a multi-phase problem compiles with (`compile_one_phase`).
+pub(crate) struct PhaseScope {
+    /// The phase's index: its integrals `integral(e, j)` count, the other phases' do not.
+    pub index: usize,
+    /// The model's states and controls the phase does not have (`phases[j].uses`).
+    pub absent: Vec<String>,
 }
 
 /// Parses problem-file text; errors name the JSON path (unknown keys, missing fields,
@@ -626,10 +674,14 @@ pub fn compile_problem(file: &ProblemFile, base: &Path) -> Result<CompiledProble
 pub(crate) fn compile_one_phase(
     file: &ProblemFile,
     base: &Path,
-    running_phase: Option<usize>,
+    scope: Option<&PhaseScope>,
 ) -> Result<CompiledProblem, InputError> {
     let model = &file.model;
-    let vehicle = builtin_vehicle(model, base)?;
+    let running_phase = scope.map(|s| s.index);
+    let (vehicle, vehicle_layout) = match builtin_vehicle(model, base, scope.is_some())? {
+        Some((v, layout)) => (Some(v), layout),
+        None => (None, None),
+    };
     if model.states.is_empty() {
         return Err(InputError::new(
             "model.states",
@@ -705,6 +757,8 @@ pub(crate) fn compile_one_phase(
         definitions: Vec::new(),
         tables: table_refs,
         phases: file.phases.iter().map(|p| p.name.clone()).collect(),
+        absent: Vec::new(),
+        absent_in: String::new(),
     };
     for (i, d) in model.definitions.iter().enumerate() {
         let e = parse_at(&format!("model.definitions[{i}].expr"), &d.expr)?;
@@ -719,6 +773,15 @@ pub(crate) fn compile_one_phase(
             .point(&names.definitions[i].1.clone(), i)
             .map_err(|e| compile_error(&format!("model.definitions[{i}].expr"), e))?;
         definition_tapes.push(c.builder.finish(vec![r]));
+    }
+    // a phase's dynamics, integrand and path rows may not use what the phase does not have
+    // (its definitions may, as long as the phase does not use them)
+    if let Some(scope) = scope {
+        names.absent = scope.absent.clone();
+        names.absent_in = match file.phases.get(scope.index) {
+            Some(p) => format!("phases[{}] '{}'", scope.index, p.name),
+            None => format!("phases[{}]", scope.index),
+        };
     }
     let nx = names.states.len();
     let nu = names.controls.len();
@@ -1029,6 +1092,7 @@ pub(crate) fn compile_one_phase(
         tables: tables.clone(),
         dynamics,
         vehicle,
+        vehicle_layout,
         running,
         dynamics_and_running,
         mayer,
@@ -1104,6 +1168,7 @@ pub(crate) fn compile_one_phase(
     };
     Ok(CompiledProblem {
         options_set,
+        phase_uses: Vec::new(),
         time_unit,
         name: file.name.clone(),
         problem,

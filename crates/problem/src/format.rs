@@ -95,6 +95,11 @@ pub struct PhaseSpec {
     /// problem file, or an object; default: `model.parameters`, else the defaults).
     #[serde(default)]
     pub parameters: Option<serde_json::Value>,
+    /// The states and controls of the model this phase has (default: all); a state it
+    /// does not have keeps its value through the phase, a control it does not have is fixed
+    /// (at 0, or the bound nearest 0).
+    #[serde(default)]
+    pub uses: Option<PhaseUsesSpec>,
     /// Bounds of states in this phase, on top of `model.states`' (by name).
     #[serde(default)]
     pub states: BTreeMap<String, BoundsSpec>,
@@ -117,6 +122,19 @@ pub struct PhaseSpec {
     /// values).
     #[serde(default)]
     pub transcription: Option<PhaseTranscriptionSpec>,
+}
+
+/// A phase's `uses`: the names of the model's states and controls the phase has (a list
+/// left out: all of them).
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseUsesSpec {
+    /// States the phase has, by name.
+    #[serde(default)]
+    pub states: Option<Vec<String>>,
+    /// Controls the phase has, by name.
+    #[serde(default)]
+    pub controls: Option<Vec<String>>,
 }
 
 /// A phase's `transcription`: the control parameterization and integrator keys it replaces

@@ -32,7 +32,7 @@ mod user_model;
 pub use bundle::{bundle_problem, bundle_value, guess_part};
 pub use convert::{
     compile_problem, load_problem, load_problem_edited, load_problem_value, parse_problem_file,
-    parse_problem_value, CompiledProblem, Sense,
+    parse_problem_value, CompiledProblem, PhaseUses, Sense,
 };
 pub use display_unit::{display_factor, DISPLAY_CONVERSIONS};
 pub use error::InputError;
@@ -46,4 +46,4 @@ pub use result::{
     ResultFile, TrajectorySamples,
 };
 pub use tape::{Tables, Tape};
-pub use user_model::UserModel;
+pub use user_model::{UserModel, VehicleLayout};

@@ -16,7 +16,7 @@ use ascent_shooting::{Bounds, ControlParameterization, FinalTime, Phase};
 use crate::compile::{Compiler, Names};
 use crate::convert::{
     build_tables, check_bounds, compile_error, compile_one_phase, condition_bounds, parse_at,
-    CompiledProblem,
+    CompiledProblem, PhaseScope, PhaseUses,
 };
 use crate::error::InputError;
 use crate::expression::Expr;
@@ -24,6 +24,7 @@ use crate::format::{
     ConstraintSpec, ControlsSpec, FinalTimeSpec, GuessSpec, IntegratorSpec, PhaseSpec, ProblemFile,
 };
 use crate::tape::TapeBuilder;
+use crate::user_model::{VEHICLE_CONTROLS, VEHICLE_STATES};
 
 /// Compiles a problem file with `phases`.
 pub(crate) fn compile_phases(
@@ -56,9 +57,21 @@ pub(crate) fn compile_phases(
     // the whole problem: its endpoint functions, bounds, guess and options, with every path
     // row (labels and units)
     // (its `phases` stay: the endpoint expressions see every phase's end states and times)
+    let uses = phase_uses(file)?;
     let mut whole = file.clone();
     whole.final_time = Some(FinalTimeSpec::Fixed(total_guess));
     whole.path_constraints = all_rows.clone();
+    if whole.model.builtin.is_none() {
+        // a state whose rate every phase that has it gives (or the vehicle) needs none in
+        // model.dynamics (`phase_uses` checked that)
+        for s in &file.model.states {
+            whole
+                .model
+                .dynamics
+                .entry(s.name.clone())
+                .or_insert_with(|| "0".into());
+        }
+    }
     let mut compiled =
         compile_one_phase(&whole, base, None).map_err(|e| rename(e, file, &offsets))?;
 
@@ -90,19 +103,24 @@ pub(crate) fn compile_phases(
             }
             one.model.constants.insert(name.clone(), value.clone());
         }
-        let on_vehicle = phase_model(&mut one, spec, j, &state_names)?;
+        let on_vehicle = phase_model(&mut one, spec, j)?;
         for (name, text) in &spec.dynamics {
-            if !state_names.contains(name) {
-                return Err(InputError::new(
-                    at(&format!("dynamics.{name}")),
-                    format!(
-                        "'{name}' is not a state; states are {}",
-                        state_names.join(", ")
-                    ),
-                ));
-            }
             one.model.dynamics.insert(name.clone(), text.clone());
         }
+        if !on_vehicle {
+            // a state the phase does not have keeps its value
+            for (name, used) in state_names.iter().zip(&uses[j].states) {
+                if !used {
+                    one.model.dynamics.insert(name.clone(), "0".into());
+                }
+            }
+        }
+        let absent: Vec<String> = (state_names.iter().zip(&uses[j].states))
+            .chain(control_names.iter().zip(&uses[j].controls))
+            .filter(|(_, used)| !**used)
+            .map(|(name, _)| name.clone())
+            .collect();
+        let scope = PhaseScope { index: j, absent };
         one.path_constraints = all_rows
             .iter()
             .enumerate()
@@ -121,7 +139,7 @@ pub(crate) fn compile_phases(
                 }
             })
             .collect();
-        let phase_problem = compile_one_phase(&one, base, Some(j)).map_err(|e| {
+        let phase_problem = compile_one_phase(&one, base, Some(&scope)).map_err(|e| {
             let e = rename(e, file, &offsets);
             let vehicle_check = [
                 "model.builtin",
@@ -179,6 +197,9 @@ pub(crate) fn compile_phases(
                     ),
                 ));
             };
+            if !uses[j].states[i] {
+                return Err(not_in_phase(path, name, "state", spec));
+            }
             let (lo, hi) = check_bounds(&path, b.lower, b.upper)?;
             (state.lower[i], state.upper[i]) = (lo, hi);
         }
@@ -194,6 +215,9 @@ pub(crate) fn compile_phases(
                     ),
                 ));
             };
+            if !uses[j].controls[i] {
+                return Err(not_in_phase(path, name, "control", spec));
+            }
             let (lo, hi) = check_bounds(&path, b.lower, b.upper)?;
             let (mlo, mhi) = (
                 compiled.problem.bounds.control.lower[i],
@@ -206,6 +230,14 @@ pub(crate) fn compile_phases(
                 ));
             }
             (control.lower[i], control.upper[i]) = (lo, hi);
+        }
+        // a control the phase does not have is fixed: at 0, or the model's bound nearest 0
+        for (i, used) in uses[j].controls.iter().enumerate() {
+            if !used {
+                let b = &compiled.problem.bounds.control;
+                let fixed = 0.0_f64.clamp(b.lower[i], b.upper[i]);
+                (control.lower[i], control.upper[i]) = (fixed, fixed);
+            }
         }
         let start_state = condition_bounds(
             &at("initial"),
@@ -298,6 +330,12 @@ pub(crate) fn compile_phases(
     problem.model.phases = models;
     problem.model.jumps = jumps;
     problem.phases = phases;
+    compiled.phase_uses = (uses.iter())
+        .map(|u| PhaseUses {
+            states: picked(&state_names, &u.states),
+            controls: picked(&control_names, &u.controls),
+        })
+        .collect();
     for (j, spec) in file.phases.iter().enumerate() {
         for (i, c) in spec.path_constraints.iter().enumerate() {
             let what = if c.name.is_empty() { &c.expr } else { &c.name };
@@ -317,12 +355,7 @@ pub(crate) fn compile_phases(
 /// replacing `model.parameters`) or a user model (the model's dynamics with the phase's, or
 /// in a problem on the vehicle the phase's dynamics of every state). Returns true for the
 /// vehicle.
-fn phase_model(
-    one: &mut ProblemFile,
-    spec: &PhaseSpec,
-    j: usize,
-    state_names: &[String],
-) -> Result<bool, InputError> {
+fn phase_model(one: &mut ProblemFile, spec: &PhaseSpec, j: usize) -> Result<bool, InputError> {
     let at = |key: &str| format!("phases[{j}].{key}");
     let problem_on_vehicle = one.model.builtin.is_some();
     if spec.builtin.is_some() && !spec.dynamics.is_empty() {
@@ -331,7 +364,7 @@ fn phase_model(
             "a phase on the built-in vehicle runs on the vehicle's equations of motion; remove phases[j].dynamics, or phases[j].builtin to make it a user-model phase",
         ));
     }
-    let on_vehicle = spec.builtin.is_some() || (problem_on_vehicle && spec.dynamics.is_empty());
+    let on_vehicle = runs_on_vehicle(problem_on_vehicle, spec);
     if let (true, Some(unit)) = (on_vehicle, &one.time_unit) {
         if unit != "s" {
             return Err(InputError::new(
@@ -348,20 +381,6 @@ fn phase_model(
             ));
         }
         if problem_on_vehicle {
-            let missing: Vec<&str> = state_names
-                .iter()
-                .filter(|s| !spec.dynamics.contains_key(*s))
-                .map(String::as_str)
-                .collect();
-            if !missing.is_empty() {
-                return Err(InputError::new(
-                    at("dynamics"),
-                    format!(
-                        "in a problem on the built-in vehicle, a phase's dynamics replace the vehicle's equations of motion and need every state: add {}",
-                        missing.join(", ")
-                    ),
-                ));
-            }
             one.model.builtin = None;
             one.model.parameters = None;
         }
@@ -378,6 +397,143 @@ fn phase_model(
     }
     one.model.dynamics.clear();
     Ok(true)
+}
+
+/// True when a phase runs on the built-in vehicle: it says so (`builtin`), or the problem
+/// is on the vehicle and the phase gives no dynamics of its own.
+fn runs_on_vehicle(problem_on_vehicle: bool, spec: &PhaseSpec) -> bool {
+    spec.builtin.is_some() || (problem_on_vehicle && spec.dynamics.is_empty())
+}
+
+/// Which of the model's states and controls a phase has (in model order).
+struct Used {
+    states: Vec<bool>,
+    controls: Vec<bool>,
+}
+
+/// Every phase's states and controls (`phases[j].uses`; a phase on the built-in vehicle has
+/// the vehicle's), checked: known names, once each, and a rate for every state a user-model
+/// phase has, from `phases[j].dynamics` or `model.dynamics`.
+fn phase_uses(file: &ProblemFile) -> Result<Vec<Used>, InputError> {
+    let states: Vec<&str> = file.model.states.iter().map(|s| s.name.as_str()).collect();
+    let controls: Vec<&str> = (file.model.controls.iter())
+        .map(|s| s.name.as_str())
+        .collect();
+    let problem_on_vehicle = file.model.builtin.is_some();
+    let mut out = Vec::with_capacity(file.phases.len());
+    for (j, spec) in file.phases.iter().enumerate() {
+        let at = |key: &str| format!("phases[{j}].{key}");
+        let on_vehicle = runs_on_vehicle(problem_on_vehicle, spec);
+        let pick = |key: &str, all: &[&str], list: &Option<Vec<String>>| {
+            let Some(list) = list else {
+                return Ok(vec![true; all.len()]);
+            };
+            let mut used = vec![false; all.len()];
+            for (i, name) in list.iter().enumerate() {
+                let path = at(&format!("uses.{key}[{i}]"));
+                let Some(k) = all.iter().position(|s| s == name) else {
+                    return Err(InputError::new(
+                        path,
+                        format!(
+                            "'{name}' is not one of the model's {key} ({}); a phase uses the model's",
+                            all.join(", ")
+                        ),
+                    ));
+                };
+                if used[k] {
+                    return Err(InputError::new(
+                        path,
+                        format!("'{name}' is listed twice; list it once"),
+                    ));
+                }
+                used[k] = true;
+            }
+            Ok(used)
+        };
+        let used = if on_vehicle {
+            if spec.uses.is_some() {
+                return Err(InputError::new(
+                    at("uses"),
+                    format!(
+                        "a phase on the built-in vehicle has the vehicle's states ({}) and controls ({}); remove uses",
+                        VEHICLE_STATES.join(", "),
+                        VEHICLE_CONTROLS.join(", ")
+                    ),
+                ));
+            }
+            Used {
+                states: states.iter().map(|s| VEHICLE_STATES.contains(s)).collect(),
+                controls: controls
+                    .iter()
+                    .map(|c| VEHICLE_CONTROLS.contains(c))
+                    .collect(),
+            }
+        } else {
+            let uses = spec.uses.clone().unwrap_or_default();
+            Used {
+                states: pick("states", &states, &uses.states)?,
+                controls: pick("controls", &controls, &uses.controls)?,
+            }
+        };
+        for name in spec.dynamics.keys() {
+            let path = at(&format!("dynamics.{name}"));
+            match states.iter().position(|s| s == name) {
+                None => {
+                    return Err(InputError::new(
+                        path,
+                        format!("'{name}' is not a state; states are {}", states.join(", ")),
+                    ))
+                }
+                Some(i) if !used.states[i] => return Err(not_in_phase(path, name, "state", spec)),
+                Some(_) => {}
+            }
+        }
+        if !on_vehicle {
+            let missing: Vec<&str> = (states.iter().zip(&used.states))
+                .filter(|(s, used)| {
+                    **used
+                        && !spec.dynamics.contains_key(**s)
+                        && (problem_on_vehicle || !file.model.dynamics.contains_key(**s))
+                })
+                .map(|(s, _)| *s)
+                .collect();
+            if !missing.is_empty() {
+                let whose = if problem_on_vehicle {
+                    "in a problem on the built-in vehicle, a phase's dynamics replace the vehicle's equations of motion and need every state the phase has"
+                } else {
+                    "neither model.dynamics nor the phase's dynamics give the rate of every state the phase has"
+                };
+                return Err(InputError::new(
+                    at("dynamics"),
+                    format!(
+                        "{whose}: add {} (or leave the state out of phases[{j}].uses.states, to hold it)",
+                        missing.join(", ")
+                    ),
+                ));
+            }
+        }
+        out.push(used);
+    }
+    Ok(out)
+}
+
+/// The error of a phase's field on a state or control the phase does not have.
+fn not_in_phase(path: String, name: &str, what: &str, spec: &PhaseSpec) -> InputError {
+    InputError::new(
+        path,
+        format!(
+            "{what} '{name}' is not in phase '{}': its uses leaves it out; add it there, or remove this entry",
+            spec.name
+        ),
+    )
+}
+
+/// The names whose flags are set.
+fn picked(names: &[String], used: &[bool]) -> Vec<String> {
+    (names.iter().zip(used))
+        .filter(|(_, u)| **u)
+        .map(|(n, _)| n.clone())
+        .collect()
 }
 
 /// Phase j's control parameterization (`None` without its own `transcription.controls`).
@@ -573,6 +729,8 @@ fn jump_tape(
         definitions: Vec::new(),
         tables: table_refs,
         phases: Vec::new(),
+        absent: Vec::new(),
+        absent_in: String::new(),
     };
     for (i, d) in model.definitions.iter().enumerate() {
         let e = parse_at(&format!("model.definitions[{i}].expr"), &d.expr)?;

@@ -329,6 +329,14 @@ pub struct PhaseRow {
     /// problem file's `phases[j].grid` accepts them as they are.
     #[serde(default)]
     pub grid: Vec<f64>,
+    /// The states the phase has (the problem file's `phases[j].uses.states`; all of them
+    /// unless it says otherwise); a state it does not have keeps its value through it.
+    #[serde(default)]
+    pub states: Vec<String>,
+    /// The controls the phase has; a control it does not have is fixed in it (at 0, or
+    /// its bound nearest 0).
+    #[serde(default)]
+    pub controls: Vec<String>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -477,7 +485,8 @@ impl ResultFile {
             phases: solution
                 .phases
                 .iter()
-                .map(|p| PhaseRow {
+                .enumerate()
+                .map(|(j, p)| PhaseRow {
                     name: p.name.clone(),
                     start_time: p.times.0,
                     end_time: p.times.1,
@@ -487,6 +496,14 @@ impl ResultFile {
                     first_sample: p.dense_samples.0,
                     last_sample: p.dense_samples.1,
                     grid: p.grid.clone(),
+                    states: (problem.phase_uses.get(j)).map_or_else(
+                        || problem.states.iter().map(|s| s.name.clone()).collect(),
+                        |u| u.states.clone(),
+                    ),
+                    controls: (problem.phase_uses.get(j)).map_or_else(
+                        || problem.controls.iter().map(|s| s.name.clone()).collect(),
+                        |u| u.controls.clone(),
+                    ),
                 })
                 .collect(),
         }

@@ -16,6 +16,17 @@ pub const VEHICLE_CONTROLS: [&str; 2] = ["alpha", "phi"];
 /// Name of the built-in vehicle model in problem files.
 pub const VEHICLE_MODEL: &str = "generic-hypersonic-vehicle";
 
+/// Where the built-in vehicle's states (h, V, gamma, W) and controls (alpha, phi) sit in
+/// the state and control vectors of a model that has more of them (a phase on the vehicle
+/// in a user-model problem); the other states' rates are 0 there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VehicleLayout {
+    /// Indices of h, V, gamma, W among the model's states.
+    pub states: [usize; 4],
+    /// Indices of alpha, phi among the model's controls.
+    pub controls: [usize; 2],
+}
+
 /// A user model compiled from a problem file. Point tapes take `[t]`, states, controls,
 /// static parameters; endpoint tapes take initial states, final states, `[tf]`, static
 /// parameters.
@@ -34,6 +45,9 @@ pub struct UserModel {
     /// The built-in generic hypersonic vehicle: Eqs. (4)-(7) of Schmidt & Hermann for states
     /// (h ft, V ft/s, gamma rad, W lb) and controls (alpha rad, phi), from `ascent-vehicle`.
     pub vehicle: Option<VehicleParameters>,
+    /// Where the vehicle's states and controls are, when they are not the model's first
+    /// four states and two controls in order (`None`: they are).
+    pub vehicle_layout: Option<VehicleLayout>,
     /// The integrand of the minimized objective (one output), if any.
     pub running: Option<Tape>,
     /// `dynamics` and `running` in one tape (nx + 1 outputs, their common instructions
@@ -88,14 +102,21 @@ impl OcpModel for UserModel {
         dxdt: &mut [D],
     ) -> Result<(), RhsError> {
         if let Some(vehicle) = &self.vehicle {
-            let (r, _) = state_rates(vehicle, [x[0], x[1], x[2], x[3]], [u[0], u[1]])
+            let layout = self.vehicle_layout.unwrap_or(VehicleLayout {
+                states: [0, 1, 2, 3],
+                controls: [0, 1],
+            });
+            let [h, v, gamma, w] = layout.states;
+            let [alpha, phi] = layout.controls;
+            let (r, _) = state_rates(vehicle, [x[h], x[v], x[gamma], x[w]], [u[alpha], u[phi]])
                 .map_err(|e| RhsError(e.to_string()))?;
-            dxdt[..4].copy_from_slice(&[
-                r.altitude_rate,
-                r.velocity_rate,
-                r.flight_path_angle_rate,
-                r.weight_rate,
-            ]);
+            if self.vehicle_layout.is_some() {
+                dxdt.iter_mut().for_each(|d| *d = D::zero());
+            }
+            dxdt[h] = r.altitude_rate;
+            dxdt[v] = r.velocity_rate;
+            dxdt[gamma] = r.flight_path_angle_rate;
+            dxdt[w] = r.weight_rate;
             return Ok(());
         }
         self.dynamics

@@ -2,8 +2,9 @@
 //! a phase on the built-in vehicle in a user-model problem. A phase that holds the state
 //! (every rate 0, fixed duration) after the vehicle's minimum-time ascent must give the
 //! one-phase optimum of problems/ssto-min-time.json plus the hold's duration, with the same
-//! trajectory; each phase evaluates its own model's rates. Bad input names the field and
-//! the fix.
+//! trajectory; each phase evaluates its own model's rates. Phases with their own states
+//! and controls (`phases[j].uses`) hold the others and fix them. Bad input names the field
+//! and the fix.
 
 mod common;
 
@@ -272,4 +273,116 @@ fn the_scramjet_rocket_example_coasts_on_a_kepler_arc_and_burns_by_the_rocket_eq
     // the orbit: circular at the final altitude
     let r = r_e + end[0];
     assert!((end[1] - (mu / r).sqrt()).abs() < 1e-6 * end[1]);
+
+    // dv, a state of the burn only: held at its initial 0 through the scramjet climb (on
+    // the vehicle, whose model has four states) and the coast, then the integral of the
+    // thrust acceleration g0 T / W, which is g0 Isp ln(W0/Wf) exactly
+    let dv = 4;
+    for x in &s.states[..=s.phases[1].nodes.1] {
+        assert!(x[dv].abs() < 1e-6, "dv = {} ft/s before the burn", x[dv]);
+    }
+    assert!(
+        (end[dv] - start[dv] - ideal).abs() < 1e-9 * ideal,
+        "dv gained {} ft/s in the burn against g0 Isp ln(W0/Wf) = {ideal} ft/s",
+        end[dv] - start[dv]
+    );
+    // the coast has no controls (both fixed at 0), the burn only alpha (phi fixed at 0)
+    let (first, last) = s.phases[1].nodes;
+    assert!(s.controls[first..last].iter().all(|u| u == &[0.0, 0.0]));
+    let (first, last) = s.phases[2].nodes;
+    assert!(s.controls[first..last].iter().all(|u| u[1] == 0.0));
+    assert!(s.controls[first..last].iter().any(|u| u[0] != 0.0));
+    // the result says which states and controls each phase has
+    let result = ascent_problem::ResultFile::new(&compiled, &s);
+    let uses: Vec<(Vec<String>, Vec<String>)> = (result.phases.iter())
+        .map(|p| (p.states.clone(), p.controls.clone()))
+        .collect();
+    let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    assert_eq!(
+        uses,
+        [
+            (names(&["h", "V", "gamma", "W"]), names(&["alpha", "phi"])),
+            (names(&["h", "V", "gamma", "W"]), names(&[])),
+            (names(&["h", "V", "gamma", "W", "dv"]), names(&["alpha"])),
+        ]
+    );
+}
+
+/// problems/examples/ssto-scramjet-rocket.json with `edit` applied, compiled.
+fn edited_example(edit: impl FnOnce(&mut Value)) -> Result<CompiledProblem, InputError> {
+    let dir = problems_dir().join("examples");
+    let text = std::fs::read_to_string(dir.join("ssto-scramjet-rocket.json")).unwrap();
+    let mut json: Value = serde_json::from_str(&text).unwrap();
+    edit(&mut json);
+    let file = parse_problem_file(&json.to_string())?;
+    compile_problem(&file, &dir)
+}
+
+#[test]
+fn bad_phase_uses_name_the_field_and_the_fix() {
+    type Edit = Box<dyn FnOnce(&mut Value)>;
+    let cases: Vec<(Edit, &str, Vec<&str>)> = vec![
+        (
+            Box::new(|f| f["phases"][1]["uses"]["states"] = json!(["h", "V", "q"])),
+            "phases[1].uses.states[2]",
+            vec!["'q' is not one of the model's states", "h, V, gamma, W, dv"],
+        ),
+        (
+            Box::new(|f| f["phases"][2]["uses"]["controls"] = json!(["alpha", "alpha"])),
+            "phases[2].uses.controls[1]",
+            vec!["listed twice"],
+        ),
+        (
+            Box::new(|f| f["phases"][0]["uses"] = json!({"controls": ["alpha"]})),
+            "phases[0].uses",
+            vec!["on the built-in vehicle", "remove uses"],
+        ),
+        // the coast does not have dv: no rate, no bound
+        (
+            Box::new(|f| f["phases"][1]["dynamics"]["dv"] = json!("1")),
+            "phases[1].dynamics.dv",
+            vec!["state 'dv' is not in phase 'coast'"],
+        ),
+        (
+            Box::new(|f| f["phases"][1]["states"] = json!({"dv": {"upper": 1}})),
+            "phases[1].states.dv",
+            vec!["state 'dv' is not in phase 'coast'"],
+        ),
+        (
+            Box::new(|f| f["phases"][1]["controls"] = json!({"phi": {"lower": 0, "upper": 0}})),
+            "phases[1].controls.phi",
+            vec!["control 'phi' is not in phase 'coast'"],
+        ),
+        // an expression of the coast on a control it does not have
+        (
+            Box::new(|f| f["phases"][1]["dynamics"]["V"] = json!("-g * sin(gamma) + alpha")),
+            "phases[1].dynamics.V",
+            vec!["'alpha' is not in phases[1] 'coast'", "uses"],
+        ),
+        // a path constraint of every phase on a control the coast does not have
+        (
+            Box::new(|f| {
+                f["path_constraints"] = json!([{"expr": "alpha", "upper": 0.2}]);
+            }),
+            "path_constraints[0].expr",
+            vec!["'alpha' is not in phases[1] 'coast'"],
+        ),
+        // the burn has dv, whose rate is then missing
+        (
+            Box::new(|f| {
+                f["model"]["dynamics"].as_object_mut().unwrap().remove("dv");
+            }),
+            "phases[2].dynamics",
+            vec!["add dv", "uses.states"],
+        ),
+    ];
+    for (edit, path, needles) in cases {
+        common::expect_field_error(edited_example(edit), path, &needles);
+    }
+    // a state no phase has a rate for but that no phase has either needs none
+    let held = edited_example(|f| {
+        f["model"]["dynamics"].as_object_mut().unwrap().remove("dv");
+        f["phases"][2]["uses"]["states"] = json!(["h", "V", "gamma", "W"]);
+    });
+    assert!(held.is_ok(), "{:?}", held.err());
 }

@@ -206,9 +206,11 @@ fn check(py: Python<'_>, problem: &str, is_path: bool, base_dir: &str) -> PyResu
         } else {
             p.problem.phases.iter().map(|ph| ph.intervals).sum()
         },
-        "phases": p.problem.phases.iter().map(|ph| json!({
+        "phases": p.problem.phases.iter().zip(&p.phase_uses).map(|(ph, uses)| json!({
             "name": ph.name,
             "intervals": ph.intervals,
+            "states": uses.states,
+            "controls": uses.controls,
             "duration": match ph.duration {
                 FinalTime::Fixed(d) => json!({"fixed": d}),
                 FinalTime::Free { lower, upper, guess } => {

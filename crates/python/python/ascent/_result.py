@@ -76,6 +76,9 @@ class Phase:
         dense: the phase's samples of the dense re-integration (``Trajectory``).
         grid: the phase's interval lengths as fractions of its duration (dimensionless,
             summing to 1; a problem file's ``phases[j].grid`` accepts them).
+        states, controls: the names of the states and controls the phase has (the problem
+            file's ``phases[j].uses``); the others are held (states) or fixed (controls)
+            in the phase.
     """
 
     def __init__(self, row: Dict[str, Any], data: Dict[str, Any], names: List[List[str]]):
@@ -86,6 +89,8 @@ class Phase:
         self.nodes = Trajectory(_slice(data["nodes"], row["first_node"], row["last_node"]), *names)
         self.dense = Trajectory(_slice(data["dense"], row["first_sample"], row["last_sample"]), *names)
         self.grid: List[float] = list(row.get("grid", []))
+        self.states: List[str] = list(row.get("states", names[0]))
+        self.controls: List[str] = list(row.get("controls", names[1]))
 
     def __repr__(self) -> str:
         return f"Phase({self.name!r}, t = {self.start_time:.6g} to {self.end_time:.6g})"

@@ -268,7 +268,7 @@ fn the_ssto_zoom_phase_shrinks_to_nothing_and_the_optimum_is_the_one_phase_optim
     assert_eq!(phases[1]["name"], "zoom");
     let zoom = phases[1]["duration"].as_f64().unwrap();
     assert!(zoom.abs() < 1e-6, "the zoom lasts {zoom} s");
-    assert_eq!(r["iterations"], 86);
+    assert_eq!(r["iterations"], 60);
 }
 
 /// The entry of `file` in a same-NLP reference file.

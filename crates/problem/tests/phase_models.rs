@@ -145,6 +145,29 @@ fn a_hold_phase_on_another_model_keeps_the_one_phase_optimum() {
     }
 }
 
+/// The one-phase file written as one entry of `phases` states the same NLP plus a
+/// redundant duration row; with the end time's copies bounded by the duration and their
+/// chain rows elastic, as a one-phase final time's are, the solver takes the same path: the
+/// same iterations and the same optimum. A hold phase after it adds a few iterations.
+#[test]
+fn one_phase_in_phases_takes_the_one_phase_path() {
+    let one = solve_converged(&min_time());
+    let mut single = with_hold(min_time(), json!({}), json!({}));
+    single["phases"].as_array_mut().unwrap().truncate(1);
+    let single = solve_converged(&single);
+    assert_eq!(single.iterations, one.iterations);
+    assert!((single.final_time - one.final_time).abs() < 1e-10 * one.final_time);
+    // the hold's iterations (SQP iteration counts are deterministic): before the chain rows
+    // were elastic 124 for a 5 s hold, 184 for a 0.001 s hold
+    for (hold, iterations) in [(HOLD, 32), (0.001, 35)] {
+        let mut file = with_hold(min_time(), json!({}), json!({"dynamics": hold_dynamics()}));
+        file["phases"][1]["duration"] = json!(hold);
+        let two = solve_converged(&file);
+        assert_eq!(two.iterations, iterations, "a {hold} s hold");
+        assert!((two.final_time - one.final_time - hold).abs() < 1e-8 * one.final_time);
+    }
+}
+
 fn expect(file: Value, path: &str, needles: &[&str]) {
     common::expect_field_error(compile(&file), path, needles);
 }

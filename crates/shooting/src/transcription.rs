@@ -780,6 +780,16 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 };
                 lo[v] = a;
                 hi[v] = b;
+                // and every copy keeps within what the durations allow (for the first
+                // phase: its duration bounds, so no step gives it a negative duration);
+                // an end time the durations fix keeps its bounds and a hard chain instead
+                // (fixed copies chained by rows make the QP's rows dependent)
+                for (v, (a, b)) in l.phase_times(k).zip(self.implied_end_time_bounds()) {
+                    if a < b {
+                        lo[v] = lo[v].max(a);
+                        hi[v] = hi[v].min(b);
+                    }
+                }
             }
         }
         for v in 0..n {
@@ -841,19 +851,45 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
             jacobian_pattern: self.jacobian_pattern.clone(),
             hessian_pattern: self.hessian_pattern.clone(),
             variable_blocks: (0..=l.intervals).map(|k| l.block(k)).collect(),
-            hard_rows: self.phase_time_rows(),
+            hard_rows: self.hard_rows(),
         }
     }
 
     /// The rows linear in the phase end times (multi-phase only): the chain rows of their
     /// copies and the duration rows. The elastic QP keeps them hard, so that no step gives
     /// an interval a negative duration.
-    fn phase_time_rows(&self) -> Vec<usize> {
+    /// The rows the elastic QP keeps: the phase durations, and the chain rows of the end
+    /// times that the durations fix. The other end times' chain rows stay elastic, as one
+    /// phase's final time's do; their copies' bounds keep them within the durations.
+    fn hard_rows(&self) -> Vec<usize> {
         let l = &self.layout;
+        let fixed: Vec<bool> = (self.implied_end_time_bounds().iter())
+            .map(|(a, b)| a >= b)
+            .collect();
         (0..l.intervals)
-            .flat_map(|k| l.chain_rows(k).skip(l.np))
+            .flat_map(|k| l.chain_rows(k).skip(l.np).zip(&fixed))
+            .filter(|(_, fixed)| **fixed)
+            .map(|(r, _)| r)
             .chain(l.duration_rows())
-            .filter(|_| l.phases > 0)
+            .collect()
+    }
+
+    /// Bounds on the phases' end times t_1..t_K implied by the durations' bounds and the
+    /// final time's: t_j within the sums of the first j durations' bounds, and within the
+    /// final time's bounds less the later durations'.
+    fn implied_end_time_bounds(&self) -> Vec<(f64, f64)> {
+        let range = |t: FinalTime| match t {
+            FinalTime::Fixed(d) => (d, d),
+            FinalTime::Free { lower, upper, .. } => (lower, upper),
+        };
+        let d: Vec<(f64, f64)> = self.phases.iter().map(|p| range(p.duration)).collect();
+        let sum = |d: &[(f64, f64)]| d.iter().fold((0.0, 0.0), |s, x| (s.0 + x.0, s.1 + x.1));
+        let (fl, fu) = range(self.final_time);
+        (0..d.len())
+            .map(|j| {
+                let (before, after) = (sum(&d[..=j]), sum(&d[j + 1..]));
+                (before.0.max(fl - after.1), before.1.min(fu - after.0))
+            })
             .collect()
     }
 

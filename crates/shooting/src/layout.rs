@@ -185,12 +185,6 @@ impl Layout {
         self.phase_controls[self.node_phase[k]]
     }
 
-    /// True when some phase has piecewise-linear controls.
-    pub fn any_linear(&self) -> bool {
-        self.phase_controls
-            .contains(&ControlParameterization::PiecewiseLinear)
-    }
-
     /// Number of NLP variables.
     pub fn variables(&self) -> usize {
         self.block_start[self.intervals + 1]

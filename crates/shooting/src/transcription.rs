@@ -452,21 +452,26 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// controls `(q_0, q_1)`). The chained globals `(p_k, T_k)` are always stage states.
     fn stage_variables(&self, k: usize) -> (Vec<usize>, Vec<usize>) {
         let l = &self.layout;
+        // a phase's first node starts its controls; its last node (before a link or the
+        // end) has no interval with controls after it
+        let phase = |k: usize| l.node_phase.get(k).copied().unwrap_or(0);
+        let first = k == 0 || phase(k - 1) != phase(k);
+        let last = k == l.intervals || phase(k + 1) != phase(k);
         match l.controls(k) {
             ControlParameterization::PiecewiseConstant => (
                 l.state(k).chain(l.chained(k)).collect(),
                 l.control(k).collect(),
             ),
-            ControlParameterization::PiecewiseLinear if k == 0 => (
-                l.state(0).chain(l.chained(0)).collect(),
-                l.control(0).chain(l.control(1)).collect(),
+            ControlParameterization::PiecewiseLinear if first => (
+                l.state(k).chain(l.chained(k)).collect(),
+                l.control(k).chain(l.control(k + 1)).collect(),
             ),
             ControlParameterization::PiecewiseLinear => (
                 l.state(k).chain(l.control(k)).chain(l.chained(k)).collect(),
-                if k < l.intervals {
-                    l.control(k + 1).collect()
-                } else {
+                if last {
                     Vec::new()
+                } else {
+                    l.control(k + 1).collect()
                 },
             ),
         }
@@ -479,7 +484,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
     /// problems/examples/parameter-estimation.json where the recursion took 12.
     pub fn stagewise_applicable(&self) -> bool {
         let l = &self.layout;
-        if l.nu == 0 || (l.phases > 0 && l.any_linear()) {
+        if l.nu == 0 {
             return false;
         }
         // the stages a variable belongs to: one, or two for a piecewise-linear node control

@@ -369,6 +369,18 @@ impl OcpModel for DoubleIntegrator {
 /// (8 and 6 intervals; `fixed`: u = 1 and u = -1, else 0 <= u <= 1 and -1 <= u <= 0), on
 /// default options; returns (final time, first phase's end time).
 fn bang_bang(jump: f64, linked: [bool; 2], min_duration: f64, fixed: bool) -> (f64, f64) {
+    bang_bang_on(jump, linked, min_duration, fixed, [None, None])
+}
+
+/// [`bang_bang`] with the phases' own control parameterizations (`None`: the default,
+/// piecewise constant).
+fn bang_bang_on(
+    jump: f64,
+    linked: [bool; 2],
+    min_duration: f64,
+    fixed: bool,
+    controls: [Option<ControlParameterization>; 2],
+) -> (f64, f64) {
     let phase = |name: &str, intervals: usize, lower: f64, upper: f64| Phase {
         name: name.into(),
         intervals,
@@ -413,10 +425,29 @@ fn bang_bang(jump: f64, linked: [bool; 2], min_duration: f64, fixed: bool) -> (f
             parameter: vec![],
         },
         phases: vec![
-            phase("accelerate", 8, if fixed { 1.0 } else { 0.0 }, 1.0),
-            phase("brake", 6, -1.0, if fixed { -1.0 } else { 0.0 }),
+            Phase {
+                controls: controls[0],
+                ..phase("accelerate", 8, if fixed { 1.0 } else { 0.0 }, 1.0)
+            },
+            Phase {
+                controls: controls[1],
+                ..phase("brake", 6, -1.0, if fixed { -1.0 } else { 0.0 })
+            },
         ],
     };
+    // every Hessian entry lies in one stage, whatever the phases' parameterizations: the
+    // stage-wise convexification applies (a linear phase's first node starts its controls,
+    // its last node has none after it)
+    let transcription = Transcription::with_phases(
+        &problem.model,
+        problem.bounds.clone(),
+        problem.final_time,
+        problem.scaling.clone(),
+        TranscriptionOptions::default(),
+        problem.phases.clone(),
+    )
+    .unwrap();
+    assert!(transcription.stagewise_applicable(), "{controls:?}");
     let guess = InitialGuess::Linear {
         initial: vec![0.0, 0.0],
         final_state: vec![1.0, 0.0],
@@ -451,6 +482,24 @@ fn two_phase_bang_bang_reaches_the_analytic_minimum_time() {
     let (tf, switch) = bang_bang(0.0, [true, true], 0.1, false);
     assert!((tf - 2.0).abs() < 1e-9, "tf = {tf}");
     assert!((switch - 1.0).abs() < 1e-9, "switch = {switch}");
+}
+
+#[test]
+fn mixed_control_parameterizations_reach_the_analytic_minimum_time_stage_wise() {
+    let (pc, pl) = (
+        Some(ControlParameterization::PiecewiseConstant),
+        Some(ControlParameterization::PiecewiseLinear),
+    );
+    // (both phases linear end 2.2e-8 from tf = 2, within the solver's tolerance 1e-8 on
+    // the scaled KKT errors; the mixed ones at the bounds' exact active set)
+    for (controls, tolerance) in [([pl, pc], 1e-9), ([pc, pl], 1e-9), ([pl, pl], 1e-7)] {
+        let (tf, switch) = bang_bang_on(0.0, [true, true], 0.1, false, controls);
+        assert!((tf - 2.0).abs() < tolerance, "{controls:?}: tf = {tf}");
+        assert!(
+            (switch - 1.0).abs() < tolerance,
+            "{controls:?}: switch = {switch}"
+        );
+    }
 }
 
 #[test]

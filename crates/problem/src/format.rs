@@ -83,8 +83,9 @@ pub struct PhaseSpec {
     #[serde(default)]
     pub constants: BTreeMap<String, ConstantSpec>,
     /// Dynamics of some states in this phase, replacing `model.dynamics` (user models); in
-    /// a problem on the built-in vehicle, every state's, replacing the vehicle's equations of
-    /// motion in this phase (a user-model phase over the vehicle's states and controls).
+    /// a problem on the built-in vehicle, those of every state the phase has, replacing the
+    /// vehicle's equations of motion in this phase (a user-model phase over the vehicle's
+    /// states and controls).
     #[serde(default)]
     pub dynamics: BTreeMap<String, String>,
     /// The built-in model this phase runs on (`"generic-hypersonic-vehicle"`), in a problem

@@ -353,8 +353,8 @@ pub(crate) fn compile_phases(
 /// Sets the model phase j runs on in its one-phase file `one`: the built-in vehicle
 /// (`phases[j].builtin`, or the problem's model without phase dynamics; `phases[j].parameters`
 /// replacing `model.parameters`) or a user model (the model's dynamics with the phase's, or
-/// in a problem on the vehicle the phase's dynamics of every state). Returns true for the
-/// vehicle.
+/// in a problem on the vehicle the phase's dynamics of every state it has, which
+/// `phase_uses` checked). Returns true for the vehicle.
 fn phase_model(one: &mut ProblemFile, spec: &PhaseSpec, j: usize) -> Result<bool, InputError> {
     let at = |key: &str| format!("phases[{j}].{key}");
     let problem_on_vehicle = one.model.builtin.is_some();

@@ -448,8 +448,9 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
 
     /// Variables of stage k of the stage-wise convexification: states `(s_k, p_k, T_k)` and
     /// controls `q_k` (piecewise constant), or states `(s_k, q_k, p_k, T_k)` and controls
-    /// `q_{k+1}` (piecewise linear; none at the last node; stage 0: states `(s_0, p_0, T_0)`,
-    /// controls `(q_0, q_1)`). The chained globals `(p_k, T_k)` are always stage states.
+    /// `q_{k+1}` (piecewise linear; none at a phase's last node; at a phase's first node
+    /// states `(s_k, p_k, T_k)`, controls `(q_k, q_{k+1})`). The chained globals `(p_k, T_k)`
+    /// are always stage states.
     fn stage_variables(&self, k: usize) -> (Vec<usize>, Vec<usize>) {
         let l = &self.layout;
         // a phase's first node starts its controls; its last node (before a link or the
@@ -757,6 +758,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         let l = &self.layout;
         let n = l.variables();
         let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
+        let implied = self.implied_end_time_bounds();
         for k in 0..=l.intervals {
             let b = self.node_state_bounds(k);
             let control = self.node_control_bounds(k);
@@ -789,7 +791,7 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
                 // phase: its duration bounds, so no step gives it a negative duration);
                 // an end time the durations fix keeps its bounds and a hard chain instead
                 // (fixed copies chained by rows make the QP's rows dependent)
-                for (v, (a, b)) in l.phase_times(k).zip(self.implied_end_time_bounds()) {
+                for (v, &(a, b)) in l.phase_times(k).zip(&implied) {
                     if a < b {
                         lo[v] = lo[v].max(a);
                         hi[v] = hi[v].min(b);
@@ -860,9 +862,6 @@ impl<'a, M: OcpModel> Transcription<'a, M> {
         }
     }
 
-    /// The rows linear in the phase end times (multi-phase only): the chain rows of their
-    /// copies and the duration rows. The elastic QP keeps them hard, so that no step gives
-    /// an interval a negative duration.
     /// The rows the elastic QP keeps: the phase durations, and the chain rows of the end
     /// times that the durations fix. The other end times' chain rows stay elastic, as one
     /// phase's final time's do; their copies' bounds keep them within the durations.
